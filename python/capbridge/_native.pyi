@@ -123,6 +123,9 @@ def retention_curve(
     fallback_exact: bool = False,
     format: Optional[str] = None,
     length_unit: str = "m",
+    cell_volume: Optional[float] = None,
+    grains_volume: Optional[float] = None,
+    grains: Optional[int] = None,
 ) -> Dict[str, Any]:
     """The retention curve of a packing file or of centres/radii arrays, as ``evaluator curve``
     (suction default "1:1000:50kPa"): arrays per suction and scalars (see python/README.md)."""

@@ -475,12 +475,8 @@ fn volume_kernel(
         Err(TableError::Input(e)) => Err(e.to_string()),
         Err(_) => Ok(([nan; 6], OUT_OF_RANGE)),
         Ok(VolumeTableOutcome::NoBridge { rupture_gap }) => {
-            finite([0.0, 0.0, 0.0, 0.0, rupture_gap * scale, nan], NO_BRIDGE)
-                .map(|(mut v, s)| {
-                    v[5] = nan;
-                    (v, s)
-                })
-                .or_else(|_| Err(format!("the table's rupture gap is not finite: {rupture_gap}")))
+            let d = finite([rupture_gap * scale], NO_BRIDGE)?.0[0];
+            Ok(([0.0, 0.0, 0.0, 0.0, d, nan], NO_BRIDGE))
         }
         Ok(VolumeTableOutcome::Bridge(b)) if r == 0.0 => {
             finite([volume, b.force, b.delta1, 0.0, b.rupture_gap, b.suction], BRIDGE)
@@ -702,7 +698,9 @@ fn box_arg(name: &str, v: Option<Vec<f64>>) -> PyResult<Option<[f64; 3]>> {
 /// water_content_volumetric, water_content_gravimetric, exact_fallback_pairs,
 /// merged_fraction, capillary_stress_mean_pa, capillary_stress_deviator_pa,
 /// capillary_stress_tensor_pa (n, 3, 3); the last four None for a contact list) and scalars
-/// (grains, candidate_pairs, cell_volume_m3, porosity, source, method, notes). Raises
+/// (grains, candidate_pairs, cell_volume_m3, porosity, source, method, notes). A contact list
+/// without a header needs `cell_volume`, `grains_volume` (in the file's unit cubed) and
+/// `grains`, as the CLI's --cell-volume, --grains-volume, --grains. Raises
 /// PackingError (file, line, field), TableFileError, CurveError (the pair the table cannot
 /// answer), ValueError (arguments). The GIL is released during the computation.
 #[pyfunction]
@@ -710,7 +708,7 @@ fn box_arg(name: &str, v: Option<Vec<f64>>) -> PyResult<Option<[f64; 3]>> {
     suction=None, theta=0.0, surface_tension=0.0728,
     grain_density=evaluator::retention::DEFAULT_GRAIN_DENSITY, path="drying",
     contact_tolerance=1e-9, table=None, direct=false, fallback_exact=false, format=None,
-    length_unit="m"))]
+    length_unit="m", cell_volume=None, grains_volume=None, grains=None))]
 #[allow(clippy::too_many_arguments)]
 fn retention_curve<'py>(
     py: Python<'py>,
@@ -730,6 +728,9 @@ fn retention_curve<'py>(
     fallback_exact: bool,
     format: Option<&str>,
     length_unit: &str,
+    cell_volume: Option<f64>,
+    grains_volume: Option<f64>,
+    grains: Option<usize>,
 ) -> PyResult<Bound<'py, PyDict>> {
     // Suctions: the CLI's text form, or an array of Pa.
     let default = pyo3::types::PyString::new(py, "1:1000:50kPa").into_any();
@@ -869,7 +870,9 @@ fn retention_curve<'py>(
         format: fmt,
         unit,
         domain: file_domain,
-        ..packing::LoadOptions::default()
+        cell_volume,
+        grains_volume,
+        grains,
     };
     let s_min = suctions.iter().copied().fold(f64::INFINITY, f64::min);
     enum Failure {
