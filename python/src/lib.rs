@@ -143,33 +143,37 @@ fn run<'py, const N: usize, const K: usize>(
     let result = py.detach(|| -> Result<(Vec<Vec<f64>>, Vec<i32>), ElementError> {
         let mut cols: Vec<Vec<f64>> = (0..K).map(|_| Vec::with_capacity(n)).collect();
         let mut status = Vec::with_capacity(n);
-        // Contiguous inputs of the full shape are read as slices (the common case, and the
-        // fast one); anything else through ndarray's iterators in logical order.
-        let slices: Option<Vec<&[f64]>> = views.iter().map(|v| v.as_slice()).collect();
-        let mut put = |i: usize, x: [f64; N]| -> Result<(), ElementError> {
+        // Each argument is read the cheapest way: a contiguous array of the full shape as a
+        // slice, a single value (a scalar, broadcast) as a constant, anything else through
+        // ndarray's iterator in logical order.
+        enum Col<'a> {
+            Slice(&'a [f64]),
+            Const(f64),
+            Iter(ndarray::iter::Iter<'a, f64, IxDyn>),
+        }
+        let mut srcs: Vec<Col<'_>> = views
+            .iter()
+            .zip(&base)
+            .map(|(v, b)| match (v.as_slice(), b.len() == 1) {
+                (Some(s), _) => Col::Slice(s),
+                (None, true) => Col::Const(b.iter().next().copied().unwrap_or(f64::NAN)),
+                (None, false) => Col::Iter(v.iter()),
+            })
+            .collect();
+        for i in 0..n {
+            let mut x = [0.0; N];
+            for (k, c) in srcs.iter_mut().enumerate() {
+                x[k] = match c {
+                    Col::Slice(s) => s[i],
+                    Col::Const(v) => *v,
+                    Col::Iter(it) => it.next().copied().unwrap_or(f64::NAN),
+                };
+            }
             let (vals, st) = kernel(x).map_err(|message| ElementError { index: i, message })?;
             for (c, v) in cols.iter_mut().zip(vals) {
                 c.push(v);
             }
             status.push(st);
-            Ok(())
-        };
-        match slices {
-            Some(s) => {
-                for i in 0..n {
-                    put(i, std::array::from_fn(|k| s[k][i]))?;
-                }
-            }
-            None => {
-                let mut iters: Vec<_> = views.iter().map(|v| v.iter()).collect();
-                for i in 0..n {
-                    let mut x = [0.0; N];
-                    for (k, it) in iters.iter_mut().enumerate() {
-                        x[k] = *it.next().unwrap_or(&f64::NAN);
-                    }
-                    put(i, x)?;
-                }
-            }
         }
         Ok((cols, status))
     });
