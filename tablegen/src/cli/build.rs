@@ -276,18 +276,10 @@ pub fn merge_files(
     Ok(table)
 }
 
-/// What a scene needs of a table: the radius ratios and reduced suctions of its candidate
-/// pairs over the suction range, at one contact angle.
-pub struct SceneNeeds {
-    /// Smallest radius ratio among the candidate pairs.
-    pub r_min: f64,
-    /// H range over the pairs and suctions.
-    pub h: (f64, f64),
-    /// Candidate pairs.
-    pub pairs: usize,
-}
+pub use tablegen::table::scene::SceneNeeds;
 
-/// Reads a packing and derives the ranges a table for it needs.
+/// Reads a packing and derives the ranges a table for it needs
+/// ([`tablegen::table::scene::scene_needs`]).
 pub fn scene_needs(
     path: &Path,
     theta: f64,
@@ -303,76 +295,17 @@ pub fn scene_needs(
             return Err(format!("{}: a contact list: give a packing", path.display()))
         }
     };
-    let st = p.radius_stats();
-    let rupt = |r1: f64, r2: f64| tablegen::table::bridge_reach(None, theta, sigma, s_lo, r1, r2);
-    let max_reach = tablegen::table::max_bridge_reach(None, theta, sigma, s_lo, st.min, st.max);
-    let pairs =
-        packing::pairs(&p, rupt, max_reach).map_err(|e| format!("{}: {e}", path.display()))?;
-    if pairs.is_empty() {
-        return Err(format!(
-            "{}: no pair of grains can hold a bridge at these suctions",
-            path.display()
-        ));
-    }
-    let mut r_min = 1.0f64;
-    let (mut r2_min, mut r2_max) = (f64::INFINITY, 0.0f64);
-    for q in &pairs {
-        let (lo, hi) = if q.r1 <= q.r2 { (q.r1, q.r2) } else { (q.r2, q.r1) };
-        r_min = r_min.min(lo / hi);
-        r2_min = r2_min.min(hi);
-        r2_max = r2_max.max(hi);
-    }
-    Ok(SceneNeeds { r_min, h: (s_lo * r2_min / sigma, s_hi * r2_max / sigma), pairs: pairs.len() })
+    let name = path.display().to_string();
+    tablegen::table::scene::scene_needs(&p, &name, theta, sigma, s_lo, s_hi)
 }
 
-/// The smallest grid of the family (nodes scaled together) whose measured error in V* and F*
-/// at held-out points is within `tol`: built, measured and refined until it is, or until
-/// 64 MiB.
+/// The smallest grid meeting `tol` ([`tablegen::table::scene::scene_table`]), with this
+/// command's provenance; each grid tried is reported unless `quiet`.
 pub fn scene_table(needs: &SceneNeeds, theta: f64, tol: f64, quiet: bool) -> Result<Table, String> {
-    let r_lo = (needs.r_min * 0.999).min(0.999);
-    let decades = (needs.h.1 / needs.h.0).log10().max(0.1);
-    let (h_lo, h_hi) = (needs.h.0 * 0.999, needs.h.1 * 1.001);
-    let mut f = 1.0;
-    loop {
-        let n = |base: f64| ((base * f).ceil() as usize).max(7);
-        let nr = if r_lo >= 0.999 { 1 } else { n(3.0 + 4.0 * (1.0 - r_lo)) };
-        let spec = TableSpec::new(
-            (r_lo.min(1.0), 1.0, nr.max(7)),
-            (theta, theta, 1),
-            (h_lo, h_hi, n(2.0 * decades + 2.0)),
-            n(6.0),
-            6,
-        );
-        let spec = if r_lo >= 0.999 {
-            TableSpec { r: tablegen::table::GridAxis { lo: 1.0, hi: 1.0, n: 1, ..spec.r }, ..spec }
-        } else {
-            spec
-        };
-        spec.validate()?;
-        if spec.bytes() > 64 << 20 {
-            return Err(format!(
-                "no grid under 64 MiB meets the tolerance {tol:e} (last tried {} nodes)",
-                spec.nodes()
-            ));
-        }
-        let mut t = build::build(&spec, provenance(), None)?;
-        check(&mut t, 2000, true);
-        let worst = t
-            .check
-            .iter()
-            .filter(|s| s.quantity == "volume" || s.quantity == "force")
-            .map(|s| s.max)
-            .fold(0.0, f64::max);
-        let failures = t.check.iter().find(|s| s.quantity == "failures").map_or(0, |s| s.points);
+    let report = |line: &str| {
         if !quiet {
-            eprintln!(
-                "scene: grid {} x {} x {} x {} ({:.2} MiB): max error in V*, F* {worst:.2e}, {failures} failures",
-                spec.r.n, spec.theta.n, spec.h.n, spec.s.n, spec.bytes() as f64 / 1048576.0
-            );
+            eprintln!("{line}");
         }
-        if worst <= tol && failures == 0 {
-            return Ok(t);
-        }
-        f *= 1.3;
-    }
+    };
+    tablegen::table::scene::scene_table(needs, theta, tol, provenance(), &report)
 }

@@ -17,6 +17,7 @@ pub mod build;
 pub mod interp;
 pub mod io;
 mod prepared;
+pub mod scene;
 pub mod volume;
 
 use crate::geometry::InputError;
