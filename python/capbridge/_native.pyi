@@ -142,4 +142,22 @@ def build_table(
 ) -> Table:
     """Builds a suction table with the exact solver, checks it, writes it, returns it."""
 
+def build_scene_table(
+    out: PathLike,
+    packing: Optional[PathLike] = None,
+    *,
+    centres: Optional[npt.NDArray[np.float64]] = None,
+    radii: Optional[npt.NDArray[np.float64]] = None,
+    cell: Optional[Sequence[float]] = None,
+    box: Optional[Sequence[float]] = None,
+    theta: float,
+    suction: Union[str, Sequence[float]],
+    surface_tension: float = 0.0728,
+    tolerance: float = 1e-4,
+    format: Optional[str] = None,
+    length_unit: str = "m",
+) -> Table:
+    """The smallest table a packing needs at one contact angle over a suction range (Pa),
+    refined until its measured V*, F* error is within ``tolerance`` (tablegen build --scene)."""
+
 def version() -> str: ...

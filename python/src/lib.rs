@@ -257,7 +257,7 @@ fn check_list<'py>(
 /// `capbridge.build_table`): immutable, shareable between threads.
 #[pyclass(frozen, module = "capbridge._native")]
 pub struct Table {
-    table: STable,
+    table: std::sync::Arc<STable>,
     path: PathBuf,
 }
 
@@ -269,7 +269,7 @@ impl Table {
     fn open(py: Python<'_>, path: PathBuf) -> PyResult<Table> {
         let p = path.clone();
         let table = py.detach(move || STable::load_complete(&p)).map_err(file_error)?;
-        Ok(Table { table, path })
+        Ok(Table { table: std::sync::Arc::new(table), path })
     }
 
     /// The file the table was opened from (or written to).
@@ -621,7 +621,10 @@ impl VolumeTable {
 }
 
 /// A table given as a Table object or a path.
-fn table_arg(py: Python<'_>, t: Option<&Bound<'_, PyAny>>) -> PyResult<Option<(STable, String)>> {
+fn table_arg(
+    py: Python<'_>,
+    t: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Option<(std::sync::Arc<STable>, String)>> {
     let Some(t) = t.filter(|t| !t.is_none()) else {
         return match std::env::var_os("CAPBRIDGE_TABLE") {
             Some(p) => {
@@ -687,6 +690,108 @@ fn box_arg(name: &str, v: Option<Vec<f64>>) -> PyResult<Option<[f64; 3]>> {
         return Err(PyValueError::new_err(format!("{name}: length {x} must be finite and > 0")));
     }
     Ok(Some(a))
+}
+
+/// A packing given as a file or as arrays (read later, without the GIL).
+enum Geometry {
+    /// A file and how to read it.
+    File(PathBuf, packing::LoadOptions),
+    /// Spheres in metres and their cell or box.
+    Arrays(Vec<packing::Sphere>, packing::Domain),
+}
+
+impl Geometry {
+    /// The packing (or contact list) and its name for messages.
+    fn load(self) -> Result<(packing::Input, String), String> {
+        match self {
+            Geometry::File(p, opts) => {
+                let input = packing::Input::load(&p, &opts).map_err(|e| e.to_string())?;
+                Ok((input, p.display().to_string()))
+            }
+            Geometry::Arrays(spheres, domain) => {
+                let pk = packing::Packing::new(spheres, domain)
+                    .map_err(|e| format!("centres/radii: {e}"))?;
+                Ok((packing::Input::Packing(pk), "centres/radii".into()))
+            }
+        }
+    }
+}
+
+/// The packing arguments of retention_curve and build_scene_table: a file, or centres (N, 3)
+/// and radii (N,) in `length_unit` with a periodic cell or a box; `contacts` are a contact
+/// list's cell volume, grains' volume and grain count when its header lacks them.
+#[allow(clippy::too_many_arguments)]
+fn geometry_arg(
+    packing: Option<PathBuf>,
+    centres: Option<PyReadonlyArrayDyn<'_, f64>>,
+    radii: Option<PyReadonlyArrayDyn<'_, f64>>,
+    cell: Option<Vec<f64>>,
+    r#box: Option<Vec<f64>>,
+    format: Option<&str>,
+    length_unit: &str,
+    contacts: (Option<f64>, Option<f64>, Option<usize>),
+) -> PyResult<Geometry> {
+    let scale = unit_scale(length_unit);
+    // A cell or box: for arrays in their length unit (scaled to metres here); for a file that
+    // gives none, in the file's unit (the packing crate scales it with the file).
+    let (cell, r#box) = (box_arg("cell", cell)?, box_arg("box", r#box)?);
+    let domain = match (cell, r#box) {
+        (Some(l), None) => Some(packing::Domain::Periodic(l)),
+        (None, Some(l)) => Some(packing::Domain::Bounded(l)),
+        (None, None) => None,
+        (Some(_), Some(_)) => {
+            return Err(PyValueError::new_err("cell and box: give one, not both"))
+        }
+    };
+    let opts = packing::LoadOptions {
+        format: format_arg(format)?,
+        unit: unit_arg(length_unit)?,
+        domain: if packing.is_some() { domain } else { None },
+        cell_volume: contacts.0,
+        grains_volume: contacts.1,
+        grains: contacts.2,
+    };
+    let geometry = match (packing, centres, radii) {
+        (Some(p), None, None) => Geometry::File(p, opts),
+        (None, Some(c), Some(r)) => {
+            let (c, r) = (c.as_array(), r.as_array());
+            if c.ndim() != 2 || c.shape()[1] != 3 {
+                return Err(PackingError::new_err(format!(
+                    "centres: shape {:?}, must be (N, 3)",
+                    c.shape()
+                )));
+            }
+            if r.ndim() != 1 || r.len() != c.shape()[0] {
+                return Err(PackingError::new_err(format!(
+                    "radii: shape {:?}, must be ({},) to match centres",
+                    r.shape(),
+                    c.shape()[0]
+                )));
+            }
+            let spheres = (0..r.len())
+                .map(|i| packing::Sphere {
+                    pos: [c[[i, 0]] * scale, c[[i, 1]] * scale, c[[i, 2]] * scale],
+                    radius: r[i] * scale,
+                })
+                .collect();
+            let domain = match domain {
+                Some(packing::Domain::Periodic(l)) => packing::Domain::Periodic(l.map(|x| x * scale)),
+                Some(packing::Domain::Bounded(l)) => packing::Domain::Bounded(l.map(|x| x * scale)),
+                _ => {
+                    return Err(PackingError::new_err(
+                        "centres/radii: give cell= (periodic) or box= (walls): the void volume needs one",
+                    ))
+                }
+            };
+            Geometry::Arrays(spheres, domain)
+        }
+        _ => {
+            return Err(PyValueError::new_err(
+                "give either a packing file, or centres= (N, 3) and radii= (N,) arrays",
+            ))
+        }
+    };
+    Ok(geometry)
 }
 
 /// The retention curve of a packing, as `evaluator curve` computes it (the same library calls,
@@ -785,8 +890,6 @@ fn retention_curve<'py>(
             )))
         }
     };
-    let unit = unit_arg(length_unit)?;
-    let fmt = format_arg(format)?;
     let m = Material {
         theta_deg: theta,
         surface_tension,
@@ -812,72 +915,16 @@ fn retention_curve<'py>(
             Err(e) => return Err(TableFileError::new_err(format!("{name}: {e}"))),
         }
     };
-    // The packing: a file, or arrays.
-    enum Geometry {
-        File(PathBuf),
-        Arrays(Vec<packing::Sphere>, packing::Domain),
-    }
-    let scale = unit_scale(length_unit);
-    // A cell or box: for arrays in their length unit (scaled to metres here); for a file that
-    // gives none, in the file's unit (the packing crate scales it with the file).
-    let (cell, r#box) = (box_arg("cell", cell)?, box_arg("box", r#box)?);
-    let domain = match (cell, r#box) {
-        (Some(l), None) => Some(packing::Domain::Periodic(l)),
-        (None, Some(l)) => Some(packing::Domain::Bounded(l)),
-        (None, None) => None,
-        (Some(_), Some(_)) => {
-            return Err(PyValueError::new_err("cell and box: give one, not both"))
-        }
-    };
-    let file_domain = if packing.is_some() { domain } else { None };
-    let geometry = match (packing, centres, radii) {
-        (Some(p), None, None) => Geometry::File(p),
-        (None, Some(c), Some(r)) => {
-            let (c, r) = (c.as_array(), r.as_array());
-            if c.ndim() != 2 || c.shape()[1] != 3 {
-                return Err(PackingError::new_err(format!(
-                    "centres: shape {:?}, must be (N, 3)",
-                    c.shape()
-                )));
-            }
-            if r.ndim() != 1 || r.len() != c.shape()[0] {
-                return Err(PackingError::new_err(format!(
-                    "radii: shape {:?}, must be ({},) to match centres",
-                    r.shape(),
-                    c.shape()[0]
-                )));
-            }
-            let spheres = (0..r.len())
-                .map(|i| packing::Sphere {
-                    pos: [c[[i, 0]] * scale, c[[i, 1]] * scale, c[[i, 2]] * scale],
-                    radius: r[i] * scale,
-                })
-                .collect();
-            let domain = match domain {
-                Some(packing::Domain::Periodic(l)) => packing::Domain::Periodic(l.map(|x| x * scale)),
-                Some(packing::Domain::Bounded(l)) => packing::Domain::Bounded(l.map(|x| x * scale)),
-                _ => {
-                    return Err(PackingError::new_err(
-                        "centres/radii: give cell= (periodic) or box= (walls): the void volume needs one",
-                    ))
-                }
-            };
-            Geometry::Arrays(spheres, domain)
-        }
-        _ => {
-            return Err(PyValueError::new_err(
-                "give either a packing file, or centres= (N, 3) and radii= (N,) arrays",
-            ))
-        }
-    };
-    let opts = packing::LoadOptions {
-        format: fmt,
-        unit,
-        domain: file_domain,
-        cell_volume,
-        grains_volume,
-        grains,
-    };
+    let geometry = geometry_arg(
+        packing,
+        centres,
+        radii,
+        cell,
+        r#box,
+        format,
+        length_unit,
+        (cell_volume, grains_volume, grains),
+    )?;
     let s_min = suctions.iter().copied().fold(f64::INFINITY, f64::min);
     enum Failure {
         Packing(String),
@@ -885,27 +932,13 @@ fn retention_curve<'py>(
         Memory(String),
     }
     let result = py.detach(|| -> Result<_, Failure> {
-        let (scene, name, pnotes): (Scene, String, Vec<String>) = match geometry {
-            Geometry::File(p) => {
-                let name = p.display().to_string();
-                match packing::Input::load(&p, &opts)
-                    .map_err(|e| Failure::Packing(e.to_string()))?
-                {
-                    packing::Input::Contacts(c) => (Scene::from_contacts(&c), name, vec![]),
-                    packing::Input::Packing(pk) => {
-                        let sc = Scene::for_curve(&pk, &m, table.as_ref(), s_min, wpath)
-                            .map_err(|e| Failure::Packing(format!("{name}: {e}")))?;
-                        (sc, name, pk.notes().to_vec())
-                    }
-                }
-            }
-            Geometry::Arrays(spheres, domain) => {
-                let pk = packing::Packing::new(spheres, domain)
-                    .map_err(|e| Failure::Packing(format!("centres/radii: {e}")))?;
-                let name = "centres/radii".to_string();
+        let (input, name) = geometry.load().map_err(Failure::Packing)?;
+        let (scene, pnotes) = match input {
+            packing::Input::Contacts(c) => (Scene::from_contacts(&c), vec![]),
+            packing::Input::Packing(pk) => {
                 let sc = Scene::for_curve(&pk, &m, table.as_ref(), s_min, wpath)
                     .map_err(|e| Failure::Packing(format!("{name}: {e}")))?;
-                (sc, name, pk.notes().to_vec())
+                (sc, pk.notes().to_vec())
             }
         };
         let src = match (&table, fallback_exact) {
@@ -1052,7 +1085,104 @@ fn build_table(
             Ok(t)
         })
         .map_err(|m| TableFileError::new_err(format!("{}: {m}", out.display())))?;
-    Ok(Table { table, path: out })
+    Ok(Table { table: std::sync::Arc::new(table), path: out })
+}
+
+/// Builds the smallest suction table a scene needs (the library's builder behind `tablegen
+/// build --scene`): the candidate pairs of the packing (a file, or `centres`/`radii` arrays with
+/// a `cell` or `box`, as retention_curve) within the exact rupture distance at the smallest
+/// suction, their smallest radius ratio and their range of H = s R2/sigma over `suction`
+/// ((min, max) in Pa, or the CLI's text "1:1000kPa"), at one contact angle `theta`; then grids
+/// refined together until the measured error in V* and F* at 2000 held-out points is within
+/// `tolerance`. Writes the table to `out` and returns it opened (its `accuracy` holds the
+/// measured errors). Raises PackingError, ValueError, TableFileError.
+#[pyfunction]
+#[pyo3(signature = (out, packing=None, *, centres=None, radii=None, cell=None, r#box=None,
+    theta, suction, surface_tension=0.0728, tolerance=1e-4, format=None, length_unit="m"))]
+#[allow(clippy::too_many_arguments)]
+fn build_scene_table<'py>(
+    py: Python<'py>,
+    out: PathBuf,
+    packing: Option<PathBuf>,
+    centres: Option<PyReadonlyArrayDyn<'py, f64>>,
+    radii: Option<PyReadonlyArrayDyn<'py, f64>>,
+    cell: Option<Vec<f64>>,
+    r#box: Option<Vec<f64>>,
+    theta: f64,
+    suction: &Bound<'py, PyAny>,
+    surface_tension: f64,
+    tolerance: f64,
+    format: Option<&str>,
+    length_unit: &str,
+) -> PyResult<Table> {
+    use tablegen::table::{scene, Provenance};
+    if !(0.0..90.0).contains(&theta) {
+        return Err(PyValueError::new_err(format!("theta = {theta}: must be in [0, 90) degrees")));
+    }
+    for (name, x) in [("surface_tension", surface_tension), ("tolerance", tolerance)] {
+        if !(x > 0.0 && x.is_finite()) {
+            return Err(PyValueError::new_err(format!("{name} = {x}: must be finite and > 0")));
+        }
+    }
+    // (min, max) in Pa, or MIN:MAX as the CLI's --suction (parsed as the list MIN,MAX).
+    let s: Vec<f64> = if let Ok(text) = suction.extract::<String>() {
+        tablegen::suction::parse(&text.replacen(':', ",", 1))
+            .map_err(|m| PyValueError::new_err(format!("suction: {m}")))?
+    } else {
+        suction.extract::<Vec<f64>>().map_err(|_| {
+            PyValueError::new_err("suction: (min, max) in Pa, or a text like \"1:1000kPa\"")
+        })?
+    };
+    if s.is_empty() || s.iter().any(|x| !(x.is_finite() && *x > 0.0)) {
+        return Err(PyValueError::new_err(format!("suction: {s:?}: must be finite and > 0 (Pa)")));
+    }
+    let (lo, hi) = s.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
+    let geometry = geometry_arg(
+        packing,
+        centres,
+        radii,
+        cell,
+        r#box,
+        format,
+        length_unit,
+        (None, None, None),
+    )?;
+    let o = tablegen::SolveOptions::default();
+    let provenance = Provenance {
+        generator: format!("capbridge (Python) {}", env!("CARGO_PKG_VERSION")),
+        command: format!(
+            "capbridge.build_scene_table({:?}, theta={theta}, suction=({lo:e}, {hi:e}), \
+             surface_tension={surface_tension}, tolerance={tolerance:e})",
+            out.display().to_string()
+        ),
+        solver: format!(
+            "exact tangent-angle quadrature, a-priori bound {:e}, delta1 relative tolerance {:e}",
+            o.quadrature_eps, o.delta_rtol
+        ),
+    };
+    enum Failure {
+        Packing(String),
+        Build(String),
+    }
+    let path = out.clone();
+    let table = py
+        .detach(move || -> Result<STable, Failure> {
+            let (input, name) = geometry.load().map_err(Failure::Packing)?;
+            let packing::Input::Packing(p) = input else {
+                return Err(Failure::Packing(format!("{name}: a contact list: give a packing")));
+            };
+            let needs = scene::scene_needs(&p, &name, theta, surface_tension, lo, hi)
+                .map_err(Failure::Packing)?;
+            let t = scene::scene_table(&needs, theta, tolerance, provenance, &|_| {})
+                .map_err(Failure::Build)?;
+            t.save(&path).map_err(|e| Failure::Build(e.to_string()))?;
+            Ok(t)
+        })
+        .map_err(|f| match f {
+            Failure::Packing(m) => PackingError::new_err(m),
+            Failure::Build(m) => TableFileError::new_err(format!("{}: {m}", out.display())),
+        })?;
+    Ok(Table { table: std::sync::Arc::new(table), path: out })
 }
 
 /// The version of the Rust crates behind this module.
@@ -1068,6 +1198,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<VolumeTable>()?;
     m.add_function(wrap_pyfunction!(retention_curve, m)?)?;
     m.add_function(wrap_pyfunction!(build_table, m)?)?;
+    m.add_function(wrap_pyfunction!(build_scene_table, m)?)?;
     m.add_function(wrap_pyfunction!(version, m)?)?;
     m.add("BRIDGE", BRIDGE)?;
     m.add("NO_BRIDGE", NO_BRIDGE)?;

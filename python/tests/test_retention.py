@@ -160,3 +160,38 @@ def test_built_table_round_trips_and_meets_its_measured_accuracy(tmp_path, table
     with pytest.raises(ValueError, match="order"):
         capbridge.build_table(tmp_path / "x.h5", r=(0.5, 1.0, 5), theta=(20.0, 20.0, 1),
                               suction=(10.0, 100.0, 7), order=5)
+
+
+def test_scene_table_is_tablegens_and_serves_the_curve(tmp_path, tablegen, table):
+    p = PACKINGS / "yade-uniform-0.3-0.4mm-3000.spheres"
+    ours = capbridge.build_scene_table(tmp_path / "py.h5", p, theta=20.0, suction=(5e3, 5e4),
+                                       tolerance=1e-3)
+    cli = tmp_path / "cli.h5"
+    run = __import__("subprocess").run(
+        [str(tablegen), "build", "--scene", str(p), "--theta", "20", "--suction", "5:50kPa",
+         "--tolerance", "1e-3", "--quiet", "--out", str(cli)], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    theirs = capbridge.Table.open(cli)
+    assert ours.nodes == theirs.nodes and ours.r_range == theirs.r_range
+    assert ours.suction_range == theirs.suction_range and ours.theta_range == (20.0, 20.0)
+    assert ours.r_range[0] < 1.0  # a polydisperse packing: a range of radius ratios
+    rng = np.random.default_rng(3)
+    r = rng.uniform(*ours.r_range, 50)
+    h = np.exp(rng.uniform(*np.log(ours.suction_range), 50))
+    gap = rng.uniform(0, 1, 50) * ours.rupture_gap(r, 20.0, h)["rupture_gap"]
+    a, b = ours.bridge_at_suction(r, gap, 20.0, h), theirs.bridge_at_suction(r, gap, 20.0, h)
+    assert (a["status"] == 0).all()
+    for q in ("volume", "force", "delta1", "rupture_gap"):
+        np.testing.assert_array_equal(a[q], b[q])
+    err = next(s for s in ours.accuracy if s["quantity"] == "force")
+    assert 0 < err["max"] <= 1e-3
+    # The scene's curve from its own table and from the shipped one agree to the tables'
+    # accuracy, with the same bridges.
+    s = np.geomspace(5e3, 5e4, 5)
+    c1 = capbridge.retention_curve(p, suction=s, theta=20.0, table=ours)
+    c2 = capbridge.retention_curve(p, suction=s, theta=20.0, table=table)
+    np.testing.assert_allclose(c1["saturation"], c2["saturation"], rtol=2e-3)
+    assert c1["bridges"].tolist() == c2["bridges"].tolist()
+    with pytest.raises(capbridge.PackingError, match="gsd-a-4000.contacts"):
+        capbridge.build_scene_table(tmp_path / "x.h5", PACKINGS / "gsd-a-4000.contacts",
+                                    theta=20.0, suction=(5e3, 5e4))
