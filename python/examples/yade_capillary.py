@@ -7,11 +7,12 @@ Run with Yade's own Python (the capbridge wheel installed where that Python find
 
 It loads a shipped periodic packing into O.bodies, lets Yade's collider find the interactions
 (with a detection factor from the table's rupture gaps, so that every pair that can hold a
-bridge at the suction interacts), reads O.bodies and O.interactions, and at one suction asks capbridge for every
-interaction's bridge in one vectorised call (dimensionless: r = R1/R2, D* = D/R2, H = s R2/sigma;
-F = F* 2 pi sigma R2, V = V* R2^3), applies the forces with O.forces.addF, and prints them with the
-saturation: from the bridges of Yade's interactions, and from capbridge.retention_curve on the
-same bodies (all pairs within the rupture distance, as `evaluator curve`).
+bridge at the suction interacts), reads O.bodies and O.interactions, and at one suction asks
+capbridge for every interaction's bridge in one vectorised call (dimensionless: r = R1/R2,
+D* = D/R2, H = s R2/sigma; F = F* 2 pi sigma R2, V = V* R2^3), applies the forces with
+O.forces.addF, and prints them with the saturation: from the bridges of Yade's interactions,
+and from capbridge.retention_curve on the same bodies (all pairs within the rupture distance,
+as `evaluator curve`). See python/examples/run-yade-example.
 
 Environment: CAPBRIDGE_TABLE (default tables/default.h5), CAPBRIDGE_PACKING (default
 tests/data/packings/yade-uniform-0.3-0.4mm-3000.spheres), CAPBRIDGE_SUCTION_PA (default 5000).
