@@ -2,7 +2,6 @@
 //! not built or checked on, round trips, refused files, and the wall at r = 0.
 
 use std::path::Path;
-use tablegen::progress::Progress;
 use tablegen::table::volume::{exact_bridge, volume_preset, VolumeTable, VolumeTableOutcome};
 use tablegen::table::Provenance;
 
@@ -99,7 +98,7 @@ fn a_small_table_round_trips_and_bad_files_and_inputs_are_refused() {
     spec.order = 4;
     spec.s.n = 6;
     let prov = Provenance { generator: "test".into(), command: "test".into(), solver: "x".into() };
-    let t = VolumeTable::build(spec, prov, 20, &Progress::new("t", 1, true)).unwrap();
+    let t = VolumeTable::build(spec, prov, 20, None).unwrap();
     let dir = std::env::temp_dir().join(format!("cb-vol-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let p = dir.join("v.h5");

@@ -35,8 +35,6 @@ use std::fmt::{self, Write as _};
 use std::io;
 use std::path::Path;
 
-pub mod output;
-
 /// Default series and category colours, assigned in order: the Okabe–Ito colour-blind-safe set
 /// (its yellow dropped, too pale on white) completed with three colours of Paul Tol's schemes.
 pub const PALETTE: [&str; 10] = [
@@ -524,7 +522,7 @@ impl Figure {
     }
 }
 
-/// Writes `svg` (or any text) to `path` by the workspace's output rule ([`output`]): `-` is
+/// Writes `svg` (or any text) to `path` by the workspace's output rule ([`outfile`]): `-` is
 /// standard output, a character device or FIFO is written in place, a regular file is replaced
 /// atomically (through a symlink, its target), so that it is either left untouched or holds the
 /// whole document.
@@ -533,7 +531,7 @@ impl Figure {
 ///
 /// Any I/O error (the temporary file is removed then), or `InvalidInput` for a directory.
 pub fn save_svg(path: impl AsRef<Path>, svg: &str) -> io::Result<()> {
-    output::write(path.as_ref(), svg.as_bytes())
+    outfile::write(path.as_ref(), svg.as_bytes())
 }
 
 // ---------------------------------------------------------------------------------------------

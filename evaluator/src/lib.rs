@@ -13,5 +13,4 @@
 
 pub mod fast;
 pub mod measured;
-pub mod plot;
 pub mod retention;

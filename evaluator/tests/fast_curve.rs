@@ -43,7 +43,7 @@ fn rel(a: f64, b: f64) -> f64 {
 /// identical, the merged fraction within two grains.
 fn check_against_direct(packing: &str, theta: f64, suctions: &str) {
     let (t, m) = (table(theta), material(theta));
-    let s = tablegen::suction::parse(suctions).unwrap();
+    let s = clikit::suction::parse(suctions).unwrap();
     let s_min = s.iter().copied().fold(f64::INFINITY, f64::min);
     let sc = scene(packing, &m, &t, s_min, WaterPath::Drying);
     let fast = evaluator::fast::curve(&sc, &m, WaterPath::Drying, &t, &s)
@@ -95,7 +95,7 @@ fn same(a: &[Point], b: &[Point]) {
 #[test]
 fn same_bits_for_any_thread_count_and_suction_order() {
     let (t, m) = (table(0.0), material(0.0));
-    let s = tablegen::suction::parse("1:1000:40kPa").unwrap();
+    let s = clikit::suction::parse("1:1000:40kPa").unwrap();
     let sc = scene("packings/gsd-a-4000.spheres", &m, &t, s[0], WaterPath::Drying);
     let run = |n: usize, s: &[f64]| {
         rayon::ThreadPoolBuilder::new()
@@ -118,7 +118,7 @@ fn same_bits_for_any_thread_count_and_suction_order() {
 #[test]
 fn agrees_with_the_slab_path_and_is_what_curve_uses() {
     let (t, m) = (table(0.0), material(0.0));
-    let s = tablegen::suction::parse("1:1000:30kPa").unwrap();
+    let s = clikit::suction::parse("1:1000:30kPa").unwrap();
     for path in [WaterPath::Drying, WaterPath::Wetting { tolerance: 1e-9 }] {
         let sc = scene("packings/yade-uniform-0.3-0.4mm-3000.spheres", &m, &t, s[0], path);
         let fast = evaluator::fast::curve(&sc, &m, path, &t, &s).unwrap();

@@ -22,7 +22,7 @@ fn portable_and_simd_kernels_agree() {
         &LoadOptions::default(),
     )
     .unwrap();
-    let s = tablegen::suction::parse("1:1000:25kPa").unwrap();
+    let s = clikit::suction::parse("1:1000:25kPa").unwrap();
     let sc = Scene::for_curve(&p, &m, Some(&t), s[0], WaterPath::Drying).unwrap();
     let simd = evaluator::fast::curve(&sc, &m, WaterPath::Drying, &t, &s).unwrap();
     std::env::set_var("CAPBRIDGE_PORTABLE", "1");

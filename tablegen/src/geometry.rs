@@ -27,7 +27,7 @@ pub struct InputError {
 
 impl fmt::Display for InputError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let v = crate::report::num(self.value);
+        let v = num(self.value);
         write!(f, "invalid {} = {v}: must be {}", self.field, self.allowed)
     }
 }
@@ -234,5 +234,16 @@ impl Contact {
     pub fn caps_volume(&self, r: f64) -> f64 {
         let cap = |h: f64, rad: f64| std::f64::consts::PI * h * h * (3.0 * rad - h) / 3.0;
         cap(self.cap1, r) + cap(self.cap2, 1.0)
+    }
+}
+
+/// A number for a message: plain when it reads well (0.0728, 1500), in exponent form when it is
+/// very large or very small (1e300, not 301 digits), as Rust prints NaN and inf otherwise.
+pub fn num(x: f64) -> String {
+    let a = x.abs();
+    if x.is_finite() && x != 0.0 && !(1e-4..1e6).contains(&a) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
     }
 }

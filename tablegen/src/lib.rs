@@ -30,14 +30,11 @@ pub mod geometry;
 pub mod meridian;
 pub mod methods;
 pub mod profile;
-pub mod progress;
 pub mod quadrature;
-pub mod report;
 pub mod roots;
 pub mod rupture;
 pub mod sample;
 pub mod shooting;
-pub mod suction;
 pub mod table;
 pub mod volume;
 

@@ -361,7 +361,7 @@ fn check_bounds(
 }
 
 impl Table {
-    /// Writes the table to `path` by the workspace's output rule ([`charts::output`]): a
+    /// Writes the table to `path` by the workspace's output rule ([`outfile`]): a
     /// regular file through a temporary file in its directory, renamed at the end (an
     /// interrupted write leaves no table behind; a symlink's target is replaced, the link kept);
     /// `-`, a character device or a FIFO gets the bytes of the finished file.
@@ -369,7 +369,7 @@ impl Table {
     /// # Errors
     /// When the file cannot be written.
     pub fn save(&self, path: &Path) -> Result<(), TableFileError> {
-        charts::output::write_with(path, |tmp| {
+        outfile::write_with(path, |tmp| {
             write_file(self, tmp).map_err(|e| std::io::Error::other(e.to_string()))
         })
         .map_err(|e| err(path, e))
@@ -600,7 +600,7 @@ pub(crate) fn write_atomically(
     path: &Path,
     write: impl FnOnce(&hdf5::File) -> hdf5::Result<()>,
 ) -> Result<(), TableFileError> {
-    charts::output::write_with(path, |tmp| {
+    outfile::write_with(path, |tmp| {
         let f =
             table_file_builder().create(tmp).map_err(|e| std::io::Error::other(e.to_string()))?;
         write(&f).map_err(|e| std::io::Error::other(e.to_string()))?;

@@ -436,7 +436,7 @@ impl fmt::Display for TableError {
             TableError::OutOfRange { axis, value, range } => write!(
                 f,
                 "{axis} = {} is outside the table's range [{}, {}]",
-                crate::report::num(*value),
+                crate::geometry::num(*value),
                 range.0,
                 range.1
             ),

@@ -287,7 +287,8 @@ fn solve_line(spec: &VolumeSpec, l: usize) -> Line {
 
 impl VolumeTable {
     /// Builds the table with the exact constant-volume solver (parallel; the same bytes for any
-    /// number of threads), then measures its error at `check_points` held-out points.
+    /// number of threads), then measures its error at `check_points` held-out points;
+    /// `progress` is called with units of work done (one per line of the grid).
     ///
     /// # Errors
     /// An invalid grid.
@@ -295,18 +296,19 @@ impl VolumeTable {
         spec: VolumeSpec,
         provenance: Provenance,
         check_points: usize,
-        progress: &crate::progress::Progress,
+        progress: Option<&(dyn Fn(usize) + Sync)>,
     ) -> Result<Self, String> {
         spec.validate()?;
         let lines: Vec<Line> = (0..spec.lines())
             .into_par_iter()
             .map(|l| {
                 let out = solve_line(&spec, l);
-                progress.add(1);
+                if let Some(p) = progress {
+                    p(1);
+                }
                 out
             })
             .collect();
-        progress.finish();
         let n = spec.nodes();
         let mut t = VolumeTable {
             spec,

@@ -1,11 +1,11 @@
 //! The JSON form of a solve, shared by every command that answers with a bridge (`tablegen solve`,
 //! `tablegen rupture`, `evaluator query`), so scripts can compare them key by key.
 
-use crate::bridge::{Bridge, Outcome, SolveError};
-use crate::methods::{MethodError, MethodOutcome};
-use crate::table::{TableError, TableOutcome};
-use crate::volume::{VolumeBridge, VolumeFamily, VolumeOutcome};
 use serde_json::{json, Map, Value};
+use tablegen::methods::{MethodError, MethodOutcome};
+use tablegen::table::{TableError, TableOutcome};
+use tablegen::volume::{VolumeBridge, VolumeFamily, VolumeOutcome};
+use tablegen::{Bridge, Outcome, SolveError};
 
 /// The dimensionless fields of a bridge.
 pub fn bridge_fields(b: &Bridge) -> Map<String, Value> {
@@ -117,17 +117,6 @@ pub fn method_json(
         Err(e) => failed(&mut m, e.to_string()),
     }
     Value::Object(m)
-}
-
-/// A number for a message: plain when it reads well (0.0728, 1500), in exponent form when it is
-/// very large or very small (1e300, not 301 digits), as Rust prints NaN and inf otherwise.
-pub fn num(x: f64) -> String {
-    let a = x.abs();
-    if x.is_finite() && x != 0.0 && !(1e-4..1e6).contains(&a) {
-        format!("{x:e}")
-    } else {
-        format!("{x}")
-    }
 }
 
 /// The answer of a table query, with the same keys as [`outcome_json`] plus

@@ -1,8 +1,8 @@
 //! `tablegen build` and `tablegen merge`: tables written atomically, resumable, shardable.
 
+use clikit::progress::Progress;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-use tablegen::progress::Progress;
 use tablegen::table::build::{self, Shard};
 use tablegen::table::{ErrorStat, Provenance, Table, TableSpec};
 

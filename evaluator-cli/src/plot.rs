@@ -1,8 +1,8 @@
 //! The retention-curve chart, one definition for `evaluator curve --plot` and the study.
 
-use crate::measured::Measured;
-use crate::retention::Point;
 use charts::{save_svg, Axis, LegendPos, Marker, Series, Style, XyChart};
+use evaluator::measured::Measured;
+use evaluator::retention::Point;
 use std::path::Path;
 
 /// Log suction (kPa) against Sr for each curve, with the fraction of grains whose menisci merge
@@ -50,7 +50,7 @@ pub fn save(path: &Path, chart: &XyChart) -> Result<(), String> {
     let svg = chart.to_svg();
     match path.extension().and_then(|e| e.to_str()) {
         Some("svg") => save_svg(path, &svg).map_err(|e| format!("{}: {e}", path.display())),
-        Some("png") => charts::output::write_with(path, |part| {
+        Some("png") => outfile::write_with(path, |part| {
             let tmp = part.with_extension("svg");
             std::fs::write(&tmp, &svg)?;
             let st =

@@ -4,24 +4,25 @@
 //! range, or a masked neighbourhood) or a computation failed, 2 invalid input or arguments,
 //! 3 the table file is missing or invalid, 4 a packing or measured-curve file is invalid.
 
-// Every print to standard output goes through charts::output::print: `| head` ends the
+// Every print to standard output goes through outfile::print: `| head` ends the
 // process quietly (141), a full disk with a message (1), never a panic. These shadow std's macros
 // in this file and in the modules declared below.
 macro_rules! print {
-    ($($t:tt)*) => { charts::output::print(&format!($($t)*)) };
+    ($($t:tt)*) => { outfile::print(&format!($($t)*)) };
 }
 macro_rules! println {
-    () => { charts::output::print("\n") };
-    ($($t:tt)*) => { charts::output::print(&format!("{}\n", format_args!($($t)*))) };
+    () => { outfile::print("\n") };
+    ($($t:tt)*) => { outfile::print(&format!("{}\n", format_args!($($t)*))) };
 }
 
-mod curve_cmd;
-mod study_cmd;
+mod curve;
+mod plot;
+mod study;
 
 use clap::{Parser, Subcommand};
+use clikit::report::table_json;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use tablegen::report::table_json;
 use tablegen::table::{Table, TableError, TableOutcome};
 
 /// The shipped default table (tables/default.h5 in the source tree), unless CAPBRIDGE_TABLE
@@ -48,10 +49,10 @@ struct Cli {
 #[derive(Subcommand)]
 enum Cmd {
     /// Water retention curves of packings (one or many, in parallel).
-    Curve(curve_cmd::CurveArgs),
+    Curve(curve::CurveArgs),
     /// The parametric study: grain-size distributions, contact angle, surface tension,
     /// pendular validity and the measured curve, as CSVs and charts.
-    Study(study_cmd::StudyArgs),
+    Study(study::StudyArgs),
     /// One bridge from a table (same JSON keys as `tablegen solve`, plus "interpolated": true).
     Query {
         /// The table (default: the shipped tables/default.h5, or $CAPBRIDGE_TABLE).
@@ -78,8 +79,8 @@ enum Cmd {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.cmd {
-        Cmd::Curve(args) => curve_cmd::run(args, default_table()),
-        Cmd::Study(args) => study_cmd::run(args, default_table()),
+        Cmd::Curve(args) => curve::run(args, default_table()),
+        Cmd::Study(args) => study::run(args, default_table()),
         Cmd::Query { table, r, gap, theta, suction, json } => {
             let path = table.unwrap_or_else(default_table);
             let t = match Table::load_complete(&path) {

@@ -10,6 +10,11 @@
 //!   and any existing path under `/dev` or `/proc` (`/dev/stdout` redirected to a file), is
 //!   written directly, in place (truncated, as a shell's `>`), never replaced by a file.
 //! - A directory, a block device or a socket is refused.
+//!
+//! Key design decision: the rule lives in its own crate, below the physics and the charts, so
+//! that a table, a chart and a CSV are written the same way by the libraries, both binaries and
+//! the C ABI, and no library needs a chart crate to save a file.
+#![deny(missing_docs)]
 
 use std::fs::{File, OpenOptions};
 use std::io::{self, Write};

@@ -10,7 +10,7 @@ pub const MAX_SUCTIONS: usize = 10_000_000;
 /// A message naming the bad part (non-numbers, suctions <= 0, N < 1, MIN > MAX).
 ///
 /// ```
-/// use tablegen::suction::parse;
+/// use clikit::suction::parse;
 /// assert_eq!(parse("1,2,5kPa").unwrap(), vec![1000.0, 2000.0, 5000.0]);
 /// assert_eq!(parse("500Pa,2kPa").unwrap(), vec![500.0, 2000.0]);
 /// let r = parse("100:10000:3").unwrap();

@@ -62,7 +62,7 @@ fn load_scene(path: &str, table: &Table, m: &Material, s_lo: f64) -> Result<Scen
 fn chart(title: &str, runs: &[&Run], meas: Option<&measured::Measured>) -> charts::XyChart {
     let cs: Vec<(String, &[Point])> =
         runs.iter().map(|r| (r.label.clone(), r.points.as_slice())).collect();
-    evaluator::plot::retention_chart(title, &cs, meas.map(|m| ("measured (Hostun sand)", m)))
+    crate::plot::retention_chart(title, &cs, meas.map(|m| ("measured (Hostun sand)", m)))
 }
 
 /// Sr at suction `s` (Pa) by log-linear interpolation of a curve.
@@ -90,7 +90,7 @@ pub fn run(a: StudyArgs, default_table: PathBuf) -> ExitCode {
 }
 
 fn run_inner(a: &StudyArgs, default_table: PathBuf) -> Result<(), (u8, String)> {
-    let suctions = tablegen::suction::parse(&a.suction).map_err(|m| (2, m))?;
+    let suctions = clikit::suction::parse(&a.suction).map_err(|m| (2, m))?;
     let s_lo = suctions.iter().copied().fold(f64::INFINITY, f64::min);
     let tpath = a.table.clone().unwrap_or(default_table);
     let table = Table::load_complete(&tpath).map_err(|e| (3, e.to_string()))?;
@@ -134,7 +134,7 @@ fn run_inner(a: &StudyArgs, default_table: PathBuf) -> Result<(), (u8, String)> 
     };
     // Charts.
     let save =
-        |f: &str, c: charts::XyChart| evaluator::plot::save(&a.out.join(f), &c).map_err(|e| (1, e));
+        |f: &str, c: charts::XyChart| crate::plot::save(&a.out.join(f), &c).map_err(|e| (1, e));
     save(
         "grain-size.svg",
         chart(

@@ -1,28 +1,28 @@
-//! `tablegen`: solve pendular liquid bridges exactly (and, in later versions, build tables).
+//! `tablegen`: solve pendular liquid bridges exactly, compare the methods, and build, check and
+//! merge the HDF5 bridge tables. A thin layer: arguments are parsed here, the work is done by the
+//! `tablegen` library, and every error leaves through one exit code rule.
 //!
 //! Exit codes: 0 for ok and no_bridge, 1 when the solver failed, 2 for invalid input.
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
-// Every print to standard output goes through charts::output::print: `| head` ends the
+// Every print to standard output goes through outfile::print: `| head` ends the
 // process quietly (141), a full disk with a message (1), never a panic. These shadow std's macros
 // in this file and in the modules declared below.
 macro_rules! print {
-    ($($t:tt)*) => { charts::output::print(&format!($($t)*)) };
+    ($($t:tt)*) => { outfile::print(&format!($($t)*)) };
 }
 macro_rules! println {
-    () => { charts::output::print("\n") };
-    ($($t:tt)*) => { charts::output::print(&format!("{}\n", format_args!($($t)*))) };
+    () => { outfile::print("\n") };
+    ($($t:tt)*) => { outfile::print(&format!("{}\n", format_args!($($t)*))) };
 }
 
-#[path = "cli/build.rs"]
 mod build;
-#[path = "cli/compare.rs"]
 mod compare;
+use clikit::report::outcome_json;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use tablegen::methods::{Method, MethodError, MethodOutcome};
-use tablegen::report::outcome_json;
 use tablegen::table::build::Shard;
 use tablegen::table::{GridAxis, TableSpec};
 use tablegen::{rupture, solve, Bridge, BridgeSpec, Outcome, SolveError, SolveOptions};
@@ -319,7 +319,7 @@ fn emit_volume(
     res: Option<&Result<tablegen::volume::VolumeOutcome, SolveError>>,
     json: bool,
 ) -> ExitCode {
-    let v = tablegen::report::volume_json(inputs, fam, res);
+    let v = clikit::report::volume_json(inputs, fam, res);
     if json {
         println!("{v}");
     } else {
@@ -498,13 +498,19 @@ fn main() -> ExitCode {
                     return Err(format!("--check {check}: at most 1000000 held-out points"));
                 }
                 let spec = tablegen::table::volume::volume_preset(&preset)?;
-                let bar = tablegen::progress::Progress::new("build-volume", spec.lines(), quiet);
+                let bar = clikit::progress::Progress::new("build-volume", spec.lines(), quiet);
                 let mut prov = build::provenance();
                 prov.solver = "exact constant-volume family (Delaunay arc-length quadrature, \
                     a-priori bound 1e-16), continued in (ln delta1, asinh H, ln delta2)"
                     .into();
                 let t0 = std::time::Instant::now();
-                let t = tablegen::table::volume::VolumeTable::build(spec, prov, check, &bar)?;
+                let t = tablegen::table::volume::VolumeTable::build(
+                    spec,
+                    prov,
+                    check,
+                    Some(&|n| bar.add(n)),
+                )?;
+                bar.finish();
                 t.save(&out).map_err(|e| e.to_string())?;
                 eprintln!(
                     "wrote {}: {} nodes, {} failed, built and checked in {:.1} s",
@@ -544,7 +550,7 @@ fn main() -> ExitCode {
                         .map_err(|_| "--scene: --theta takes one angle in degrees".to_string())?;
                     // MIN:MAX (a range of two ends): parsed as the list MIN,MAX, unit suffix kept.
                     let text = args.suction.as_deref().ok_or("--scene needs --suction MIN:MAX")?;
-                    let s = tablegen::suction::parse(&text.replacen(':', ",", 1))?;
+                    let s = clikit::suction::parse(&text.replacen(':', ",", 1))?;
                     let (lo, hi) = (
                         s.iter().copied().fold(f64::INFINITY, f64::min),
                         s.iter().copied().fold(0.0, f64::max),
@@ -628,7 +634,7 @@ fn emit_method(
         eprintln!("tablegen: {e}");
     }
     if json {
-        println!("{}", tablegen::report::method_json(inputs, name, res));
+        println!("{}", clikit::report::method_json(inputs, name, res));
     } else if let Ok(o) = res {
         match o {
             MethodOutcome::Bridge(b) => {
@@ -702,7 +708,7 @@ fn write_profile(spec: &BridgeSpec, b: &Bridge, out: &Path, n: usize) -> Result<
         "svg" => profile_svg(spec, b, &pts, c2),
         _ => return Err("the output must end in .svg or .csv".into()),
     };
-    charts::output::write(out, text.as_bytes()).map_err(|e| e.to_string())
+    outfile::write(out, text.as_bytes()).map_err(|e| e.to_string())
 }
 
 fn profile_svg(

@@ -252,12 +252,12 @@ fn plot(
 ) -> Result<(), String> {
     let cs: Vec<(String, &[Point])> =
         curves.iter().map(|(n, p)| (n.clone(), p.as_slice())).collect();
-    let c = evaluator::plot::retention_chart(
+    let c = crate::plot::retention_chart(
         "Water retention (pendular bridges)",
         &cs,
         meas.map(|m| ("measured", m)),
     );
-    evaluator::plot::save(path, &c)
+    crate::plot::save(path, &c)
 }
 
 fn write_text(path: &Path, text: &str) -> Result<(), Fail> {
@@ -277,23 +277,23 @@ pub fn run(a: CurveArgs, default_table: PathBuf) -> ExitCode {
 
 fn run_inner(a: &CurveArgs, default_table: PathBuf) -> Result<(), Fail> {
     let t_start = Instant::now();
-    let suctions = tablegen::suction::parse(&a.suction).map_err(|m| Fail(2, m))?;
+    let suctions = clikit::suction::parse(&a.suction).map_err(|m| Fail(2, m))?;
     if !(a.surface_tension > 0.0 && a.surface_tension.is_finite()) {
         return Err(Fail(
             2,
-            format!("--surface-tension {} must be > 0", tablegen::report::num(a.surface_tension)),
+            format!("--surface-tension {} must be > 0", tablegen::geometry::num(a.surface_tension)),
         ));
     }
     if !(a.grain_density > 0.0 && a.grain_density.is_finite()) {
         return Err(Fail(
             2,
-            format!("--grain-density {} must be > 0", tablegen::report::num(a.grain_density)),
+            format!("--grain-density {} must be > 0", tablegen::geometry::num(a.grain_density)),
         ));
     }
     if !(0.0..90.0).contains(&a.theta) {
         return Err(Fail(
             2,
-            format!("--theta {} must be in [0, 90) degrees", tablegen::report::num(a.theta)),
+            format!("--theta {} must be in [0, 90) degrees", tablegen::geometry::num(a.theta)),
         ));
     }
     if !(a.contact_tolerance >= 0.0 && a.contact_tolerance.is_finite()) {
@@ -357,7 +357,7 @@ fn run_inner(a: &CurveArgs, default_table: PathBuf) -> Result<(), Fail> {
         PathArg::Wetting => WaterPath::Wetting { tolerance: a.contact_tolerance },
     };
     let batch = files.len() > 1;
-    let bar = tablegen::progress::Progress::new("curves", files.len(), !batch);
+    let bar = clikit::progress::Progress::new("curves", files.len(), !batch);
     type One =
         Result<(String, Scene, Vec<String>, Vec<Point>, f64, f64, retention::CurvePath), Fail>;
     let results: Vec<One> = files
