@@ -20,18 +20,8 @@ fn json(args: &[&str]) -> (i32, Value, String) {
 
 #[test]
 fn solve_json_has_the_promised_keys() {
-    let (code, v, _) = json(&[
-        "solve",
-        "--r",
-        "0.5",
-        "--gap",
-        "0.01",
-        "--theta",
-        "30",
-        "--suction",
-        "10",
-        "--json",
-    ]);
+    let (code, v, _) =
+        json(&["solve", "--r", "0.5", "--gap", "0.01", "--theta", "30", "--h", "10", "--json"]);
     assert_eq!(code, 0);
     assert_eq!(v["status"], "ok");
     for k in ["volume", "force", "delta1", "delta2", "rupture_gap", "neck_radius", "branch"] {
@@ -43,18 +33,8 @@ fn solve_json_has_the_promised_keys() {
 
 #[test]
 fn beyond_rupture_is_no_bridge_with_exit_zero() {
-    let (code, v, _) = json(&[
-        "solve",
-        "--r",
-        "0.5",
-        "--gap",
-        "0.5",
-        "--theta",
-        "30",
-        "--suction",
-        "10",
-        "--json",
-    ]);
+    let (code, v, _) =
+        json(&["solve", "--r", "0.5", "--gap", "0.5", "--theta", "30", "--h", "10", "--json"]);
     assert_eq!(code, 0);
     assert_eq!(v["status"], "no_bridge");
     assert!(v["volume"].is_null());
@@ -62,8 +42,7 @@ fn beyond_rupture_is_no_bridge_with_exit_zero() {
     assert!(d > 0.0 && d < 0.5);
     assert!(v["message"].as_str().unwrap().contains("rupture"));
     // The rupture command gives the same fold.
-    let (code, f, _) =
-        json(&["rupture", "--r", "0.5", "--theta", "30", "--suction", "10", "--json"]);
+    let (code, f, _) = json(&["rupture", "--r", "0.5", "--theta", "30", "--h", "10", "--json"]);
     assert_eq!(code, 0);
     assert_eq!(f["rupture_gap"].as_f64().unwrap(), d);
     assert_eq!(f["branch"], "fold");
@@ -72,12 +51,12 @@ fn beyond_rupture_is_no_bridge_with_exit_zero() {
 #[test]
 fn invalid_input_exits_2_and_names_the_field() {
     for (args, field) in [
-        (["--r", "1.5", "--gap", "0", "--theta", "0", "--suction", "1"], "r"),
-        (["--r", "0", "--gap", "0", "--theta", "0", "--suction", "1"], "r"),
-        (["--r", "nan", "--gap", "0", "--theta", "0", "--suction", "1"], "r"),
-        (["--r", "0.5", "--gap", "-0.1", "--theta", "0", "--suction", "1"], "gap"),
-        (["--r", "0.5", "--gap", "0", "--theta", "90", "--suction", "1"], "theta"),
-        (["--r", "0.5", "--gap", "0", "--theta", "0", "--suction", "inf"], "suction"),
+        (["--r", "1.5", "--gap", "0", "--theta", "0", "--h", "1"], "r"),
+        (["--r", "0", "--gap", "0", "--theta", "0", "--h", "1"], "r"),
+        (["--r", "nan", "--gap", "0", "--theta", "0", "--h", "1"], "r"),
+        (["--r", "0.5", "--gap", "-0.1", "--theta", "0", "--h", "1"], "gap"),
+        (["--r", "0.5", "--gap", "0", "--theta", "90", "--h", "1"], "theta"),
+        (["--r", "0.5", "--gap", "0", "--theta", "0", "--h", "inf"], "h"),
     ] {
         let mut a = vec!["solve"];
         a.extend(args);
@@ -88,7 +67,7 @@ fn invalid_input_exits_2_and_names_the_field() {
         assert!(err.contains(&format!("invalid {field}")), "{a:?}: {err}");
     }
     // Not a number at all: clap's usage error, also exit 2.
-    let (code, _, err) = tablegen(&["solve", "--r", "x", "--gap", "0", "--suction", "1"]);
+    let (code, _, err) = tablegen(&["solve", "--r", "x", "--gap", "0", "--h", "1"]);
     assert_eq!(code, 2);
     assert!(err.contains("--r"));
 }
@@ -106,7 +85,7 @@ fn profile_files_start_and_end_on_the_spheres() {
         "0.05",
         "--theta",
         "30",
-        "--suction",
+        "--h",
         "5",
         "--out",
         csv.to_str().unwrap(),
@@ -133,7 +112,7 @@ fn profile_files_start_and_end_on_the_spheres() {
         "0.05",
         "--gap",
         "0",
-        "--suction",
+        "--h",
         "0.01",
         "--out",
         svg.to_str().unwrap(),
@@ -148,7 +127,7 @@ fn profile_files_start_and_end_on_the_spheres() {
         "0.5",
         "--gap",
         "0",
-        "--suction",
+        "--h",
         "5",
         "--out",
         bad.to_str().unwrap(),
@@ -177,17 +156,7 @@ fn demo_runs() {
 fn every_method_answers_with_the_same_keys() {
     for m in ["toroidal", "gorge", "polynomial", "exact"] {
         let (code, v, err) = json(&[
-            "solve",
-            "--method",
-            m,
-            "--r",
-            "1",
-            "--gap",
-            "0.01",
-            "--theta",
-            "30",
-            "--suction",
-            "10",
+            "solve", "--method", m, "--r", "1", "--gap", "0.01", "--theta", "30", "--h", "10",
             "--json",
         ]);
         assert_eq!(code, 0, "{m}: {err}");
@@ -198,18 +167,8 @@ fn every_method_answers_with_the_same_keys() {
         assert!(v["method"].as_str().unwrap().starts_with(m));
     }
     // Outside Soulie's range the gorge method fails explicitly (exit 1, status failed).
-    let (code, v, err) = json(&[
-        "solve",
-        "--method",
-        "gorge",
-        "--r",
-        "0.1",
-        "--gap",
-        "0",
-        "--suction",
-        "10",
-        "--json",
-    ]);
+    let (code, v, err) =
+        json(&["solve", "--method", "gorge", "--r", "0.1", "--gap", "0", "--h", "10", "--json"]);
     assert_eq!(code, 1, "{err}");
     assert_eq!(v["status"], "failed");
     assert!(v["message"].as_str().unwrap().contains("fitted range"));
@@ -221,7 +180,7 @@ fn compare_writes_its_files() {
     let _ = std::fs::remove_dir_all(&dir);
     let (code, out, err) = tablegen(&[
         "compare",
-        "--out",
+        "--out-dir",
         dir.to_str().unwrap(),
         "--cases",
         "12",
@@ -260,13 +219,13 @@ fn constant_volume_commands_answer_with_the_shared_keys_plus_the_suction() {
     let d = rupt["rupture_gap"].as_f64().unwrap();
     // The issue's reference: the true constant-volume fold at D* = 0.0467 with H = +4.8.
     assert!((d - 0.04665).abs() < 1e-4, "{d}");
-    assert!((rupt["suction"].as_f64().unwrap() - 4.78).abs() < 0.01, "{rupt}");
+    assert!((rupt["h"].as_f64().unwrap() - 4.78).abs() < 0.01, "{rupt}");
     let g = format!("{}", 0.5 * d);
     let (code, v, _) = json(&[&["solve-volume", "--gap", &g][..], &base[..]].concat());
     assert_eq!(code, 0);
     assert_eq!(v["status"], "ok");
     assert_eq!(v["branch"], "stable");
-    for k in ["gap", "volume", "force", "suction", "delta1", "delta2", "neck_radius", "area"] {
+    for k in ["gap", "volume", "force", "h", "delta1", "delta2", "neck_radius", "area"] {
         assert!(v[k].is_number(), "{k}: {v}");
     }
     assert!((v["volume"].as_f64().unwrap() - 1e-4).abs() < 1e-15);

@@ -23,7 +23,7 @@ fn query_matches_the_exact_solver_key_by_key() {
     for (r, gap, theta, h) in
         [("0.5", "0.01", "30", "10"), ("1", "0", "0", "1000"), ("0.2", "0.05", "20", "2")]
     {
-        let args = ["--r", r, "--gap", gap, "--theta", theta, "--suction", h, "--json"];
+        let args = ["--r", r, "--gap", gap, "--theta", theta, "--h", h, "--json"];
         let (c1, t, _) = run(ev, &[&["query"][..], &args[..]].concat());
         let (c2, e, _) = run(&tablegen_bin(), &[&["solve"][..], &args[..]].concat());
         assert_eq!((c1, c2), (0, 0));
@@ -48,20 +48,19 @@ fn exit_codes() {
         run(ev, &a)
     };
     // Beyond rupture: answered.
-    let (c, v, _) = q(&["--r", "0.5", "--gap", "0.5", "--theta", "30", "--suction", "10"]);
+    let (c, v, _) = q(&["--r", "0.5", "--gap", "0.5", "--theta", "30", "--h", "10"]);
     assert_eq!((c, v["status"].as_str()), (0, Some("no_bridge")));
     // Outside the table (H above its range): 1, with the axis named.
-    let (c, v, err) = q(&["--r", "0.5", "--gap", "0", "--theta", "30", "--suction", "1e7"]);
+    let (c, v, err) = q(&["--r", "0.5", "--gap", "0", "--theta", "30", "--h", "1e7"]);
     assert_eq!(c, 1);
     assert_eq!(v["status"], "failed");
     assert!(err.contains("H = 1e7 is outside"), "{err}");
     // Invalid input: 2.
-    let (c, _, err) = q(&["--r", "1.5", "--gap", "0", "--theta", "30", "--suction", "10"]);
+    let (c, _, err) = q(&["--r", "1.5", "--gap", "0", "--theta", "30", "--h", "10"]);
     assert_eq!(c, 2);
     assert!(err.contains("invalid r"));
     // A file that is not a table: 3, naming the file.
-    let (c, _, err) =
-        q(&["--table", "/etc/hostname", "--r", "0.5", "--gap", "0", "--suction", "10"]);
+    let (c, _, err) = q(&["--table", "/etc/hostname", "--r", "0.5", "--gap", "0", "--h", "10"]);
     assert_eq!(c, 3);
     assert!(err.contains("/etc/hostname"), "{err}");
 }
@@ -99,19 +98,115 @@ fn curve_json_has_the_promised_keys_in_the_order_given() {
     for k in [
         "suction_pa",
         "bridges",
-        "bridges_per_grain",
-        "water_volume",
+        "coordination_number",
+        "water_volume_m3",
         "saturation",
         "water_content_volumetric",
         "water_content_gravimetric",
         "merged_fraction",
-        "capillary_stress_mean",
+        "capillary_stress_mean_pa",
+        "capillary_stress_xx_pa",
     ] {
         assert!(pts.iter().all(|p| !p[k].is_null()), "key {k}");
     }
+    // Coordination number: each bridge at both of its grains.
+    for p in pts {
+        let z = p["coordination_number"].as_f64().unwrap();
+        assert_eq!(z, 2.0 * p["bridges"].as_f64().unwrap() / v["grains"].as_f64().unwrap());
+    }
+    // The output names its inputs and the table it came from (the digest is the file's).
+    assert_eq!(v["theta_deg"], 0.0);
+    assert_eq!(v["surface_tension_n_per_m"], 0.0728);
+    assert_eq!(v["grain_density_kg_per_m3"], 2650.0);
+    assert_eq!(v["sample_volume_source"], "periodic cell");
+    assert!(v["program"].as_str().unwrap().starts_with("capbridge evaluator "));
+    assert!(v["capillary_stress_sign"].as_str().unwrap().starts_with("tension positive"));
+    let table = std::fs::read(v["table"].as_str().unwrap()).unwrap();
+    assert_eq!(v["table_sha256"].as_str().unwrap(), clikit::digest::sha256_hex(&table));
     // Drier at higher suction.
     let sr: Vec<f64> = pts.iter().map(|p| p["saturation"].as_f64().unwrap()).collect();
     assert!(sr[1] > sr[0] && sr[0] > sr[2]);
+    // The CSV of the same run: the same keys (after `packing`) and the same numbers; its comment
+    // header carries the same inputs.
+    let (c, csv, err) =
+        curve(&[&data("packings/mono-2000.spheres"), "--suction", "5kPa,2kPa,50kPa"]);
+    assert_eq!(c, 0, "{err}");
+    let meta: Vec<&str> = csv.lines().filter(|l| l.starts_with('#')).collect();
+    for k in ["theta_deg", "surface_tension_n_per_m", "table_sha256", "capillary_stress_sign"] {
+        let line = meta.iter().find(|l| l.starts_with(&format!("# {k}: "))).unwrap();
+        let text = line.split_once(": ").unwrap().1;
+        match &v[k] {
+            Value::String(s) => assert_eq!(text, s),
+            x => assert_eq!(text, x.to_string()),
+        }
+    }
+    let mut rows = csv.lines().filter(|l| !l.starts_with('#'));
+    let header: Vec<&str> = rows.next().unwrap().split(',').collect();
+    assert_eq!(header[0], "packing");
+    let keys: Vec<&String> = pts[0].as_object().unwrap().keys().collect();
+    assert_eq!(header.len() - 1, keys.len());
+    for (row, p) in rows.zip(pts) {
+        for (k, cell) in header.iter().zip(row.split(',')).skip(1) {
+            match &p[*k] {
+                Value::Null => assert_eq!(cell, "", "{k}"),
+                x => {
+                    let (a, b) = (cell.parse::<f64>().unwrap(), x.as_f64().unwrap());
+                    assert!((a - b).abs() <= 1e-8 * b.abs(), "{k}: csv {a} json {b}");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn packings_without_a_box_take_a_stated_volume() {
+    // A CSV packing has no cell: refused with the ways out named, then evaluated three ways
+    // that must agree (a porosity and the volume it implies; the grains' bounding box).
+    let d = tmpdir("nobox");
+    let src = std::fs::read_to_string(data("packings/mono-2000.spheres")).unwrap();
+    let mut csv = String::from("x,y,z,r\n");
+    let mut vs = 0.0;
+    for l in src.lines().filter(|l| !l.starts_with('#') && !l.trim().is_empty()) {
+        let f: Vec<f64> = l.split_whitespace().map(|t| t.parse().unwrap()).collect();
+        csv += &format!("{},{},{},{}\n", f[0], f[1], f[2], f[3]);
+        vs += 4.0 / 3.0 * std::f64::consts::PI * f[3].powi(3);
+    }
+    let p = d.join("open.csv");
+    std::fs::write(&p, csv).unwrap();
+    let p = p.to_str().unwrap();
+    let (c, _, err) = curve(&[p, "--suction", "3kPa"]);
+    assert_eq!(c, 4, "{err}");
+    assert!(err.contains("--sample-volume") && err.contains("--porosity"), "{err}");
+    let sr = |extra: &[&str]| {
+        let (c, out, err) = curve(&[&[p, "--suction", "3kPa,10kPa", "--json"][..], extra].concat());
+        assert_eq!(c, 0, "{err}");
+        let v: Value = serde_json::from_str(&out).unwrap();
+        let s: Vec<f64> = v["points"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|q| q["saturation"].as_f64().unwrap())
+            .collect();
+        (
+            s,
+            v["sample_volume_source"].as_str().unwrap().to_string(),
+            v["porosity"].as_f64().unwrap(),
+        )
+    };
+    let (a, src_a, n_a) = sr(&["--porosity", "0.4"]);
+    assert_eq!(src_a, "stated porosity");
+    assert!((n_a - 0.4).abs() < 1e-12);
+    let v = format!("{:e}", vs / 0.6);
+    let (b, src_b, _) = sr(&["--sample-volume", &v]);
+    assert_eq!(src_b, "stated volume");
+    for (x, y) in a.iter().zip(&b) {
+        assert!((x / y - 1.0).abs() < 1e-9, "{x} {y}");
+        assert!(*x > 0.0);
+    }
+    let (_, src_c, n_c) = sr(&["--grains-box"]);
+    assert_eq!(src_c, "bounding box of the grains");
+    assert!(n_c > 0.0 && n_c < 1.0);
+    std::fs::remove_dir_all(&d).unwrap();
 }
 
 #[test]
@@ -165,7 +260,8 @@ fn one_bridge_by_hand() {
     let vcell = 8e-9;
     let vs = 4.0 / 3.0 * std::f64::consts::PI * (1e-12 + 8e-12);
     assert_eq!(pt["bridges"], 1);
-    assert!((pt["water_volume"].as_f64().unwrap() / vw - 1.0).abs() < 1e-12);
+    assert!((pt["water_volume_m3"].as_f64().unwrap() / vw - 1.0).abs() < 1e-12);
+    assert_eq!(pt["coordination_number"], 1.0);
     assert!((pt["saturation"].as_f64().unwrap() / (vw / (vcell - vs)) - 1.0).abs() < 1e-12);
     assert!(
         // The default grain density: quartz, 2650 kg/m^3 (the same as `evaluator study`).
@@ -176,7 +272,8 @@ fn one_bridge_by_hand() {
     // Stress: F |l| n (x) n / Vcell with n along x: mean = F |l| / (3 Vcell).
     let f = b.force * 2.0 * std::f64::consts::PI * sigma * r2;
     let mean = f * 3.05e-4 / (3.0 * vcell);
-    assert!((pt["capillary_stress_mean"].as_f64().unwrap() / mean - 1.0).abs() < 1e-9);
+    assert!((pt["capillary_stress_mean_pa"].as_f64().unwrap() / mean - 1.0).abs() < 1e-9);
+    assert!((pt["capillary_stress_xx_pa"].as_f64().unwrap() / (3.0 * mean) - 1.0).abs() < 1e-9);
     assert_eq!(pt["merged_fraction"], 0.0);
     std::fs::remove_dir_all(&d).unwrap();
 }
@@ -263,8 +360,14 @@ fn batch_plot_and_measured() {
         &data("measured/hostun_sand.dat"),
     ]);
     assert_eq!(c, 0, "{err}");
-    let v: Value = serde_json::from_str(&out).unwrap();
-    assert_eq!(v.as_array().unwrap().len(), 2);
+    // With --out-dir nothing goes to stdout: one JSON file per packing.
+    assert_eq!(out, "");
+    let v = Value::Array(
+        ["gsd-a-4000.json", "gsd-b-4000.json"]
+            .iter()
+            .map(|f| serde_json::from_str(&std::fs::read_to_string(d.join(f)).unwrap()).unwrap())
+            .collect(),
+    );
     // Each packing carries its own measured comparison: the one a single run of it gives.
     for p in v.as_array().unwrap() {
         let name = p["packing"].as_str().unwrap().to_string();
@@ -283,11 +386,16 @@ fn batch_plot_and_measured() {
         assert_eq!(p["measured_comparison"], one["measured_comparison"], "{name}");
     }
     assert_ne!(v[0]["measured_comparison"], v[1]["measured_comparison"]);
-    assert!(
-        d.join("summary.csv").exists()
-            && d.join("gsd-a-4000.csv").exists()
-            && d.join("gsd-b-4000.csv").exists()
-    );
+    assert!(d.join("summary.csv").exists());
+    // A batch on stdout is one valid CSV: one header, the packing named on every row.
+    let (c, csv, csv_err) = curve(&[&pattern, "--suction", "2:200:6kPa"]);
+    assert_eq!(c, 0, "{csv_err}");
+    let rows: Vec<&str> = csv.lines().filter(|l| !l.starts_with('#')).collect();
+    assert_eq!(rows.iter().filter(|l| l.starts_with("packing,")).count(), 1);
+    assert_eq!(rows.len(), 1 + 2 * 6);
+    for (k, name) in ["gsd-a-4000", "gsd-b-4000"].iter().enumerate() {
+        assert!(rows[1 + 6 * k..1 + 6 * (k + 1)].iter().all(|r| r.contains(name)), "{csv}");
+    }
     assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
     assert!(err.contains("RMS error in Sr"), "{err}");
     let (c, _, err) = curve(&[
@@ -313,7 +421,7 @@ fn study_reproduces_the_seeds_trends() {
     let d = tmpdir("study");
     let out = Command::new(env!("CARGO_BIN_EXE_evaluator"))
         .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
-        .args(["study", "--out", d.to_str().unwrap(), "--suction", "1:300:12kPa", "--packings"])
+        .args(["study", "--out-dir", d.to_str().unwrap(), "--suction", "1:300:12kPa", "--packings"])
         .args(["tests/data/packings/gsd-a-4000.spheres", "tests/data/packings/gsd-b-4000.spheres"])
         .args(["tests/data/packings/mono-2000.spheres"])
         .output()

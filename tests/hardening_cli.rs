@@ -78,11 +78,11 @@ fn outputs_through_symlinks_keep_the_link_and_replace_its_target() {
     assert_eq!(c, 0, "{err}");
     assert!(std::fs::symlink_metadata(&out).unwrap().file_type().is_symlink(), "link replaced");
     let csv = std::fs::read_to_string(d.join("real/curve.csv")).unwrap();
-    assert!(csv.starts_with("suction_pa,"), "target not updated: {csv}");
+    assert!(csv.starts_with("# program: capbridge evaluator"), "target not updated: {csv}");
     // tablegen profile as well.
     std::os::unix::fs::symlink("real/p.svg", d.join("p.svg")).unwrap();
     let o = tablegen()
-        .args(["profile", "--r", "0.5", "--gap", "0.05", "--theta", "30", "--suction", "5"])
+        .args(["profile", "--r", "0.5", "--gap", "0.05", "--theta", "30", "--h", "5"])
         .arg("--out")
         .arg(d.join("p.svg"))
         .output()
@@ -107,7 +107,7 @@ fn outputs_to_a_fifo_are_written_in_place() {
     let (c, _, err) = text(&o);
     assert_eq!(c, 0, "{err}");
     let got = rx.recv_timeout(Duration::from_secs(60)).expect("nothing was written to the FIFO");
-    assert!(String::from_utf8_lossy(&got).starts_with("suction_pa,"));
+    assert!(String::from_utf8_lossy(&got).starts_with("# program: capbridge evaluator"));
     assert!(is_fifo(&fifo), "the FIFO was replaced by a file");
     // A table (an HDF5 file made at a temporary path) through a FIFO too.
     let tf = d.join("table.fifo");
@@ -136,7 +136,7 @@ fn dash_and_dev_stdout_are_standard_output() {
             .unwrap();
         let (c, stdout, err) = text(&o);
         assert_eq!(c, 0, "--out {out}: {err}");
-        assert!(stdout.starts_with("suction_pa,"), "--out {out}: {stdout}");
+        assert!(stdout.starts_with("# program: capbridge evaluator"), "--out {out}: {stdout}");
     }
     // A table on standard output (tablegen build --out -), and no parts directory left.
     let d = tmpdir("stdout");
@@ -178,7 +178,7 @@ fn arguments_that_would_allocate_terabytes_exit_2_before_allocating() {
     assert!(!d.join("u.h5.parts").exists());
     // tablegen profile --points.
     let (c, _, err) = run(tablegen()
-        .args(["profile", "--r", "0.5", "--gap", "0.05", "--theta", "30", "--suction", "5"])
+        .args(["profile", "--r", "0.5", "--gap", "0.05", "--theta", "30", "--h", "5"])
         .args(["--points", "1000000000000", "--out"])
         .arg(d.join("p.csv")));
     assert_eq!(c, 2, "{err}");
@@ -312,14 +312,8 @@ fn a_closed_pipe_is_quiet_and_a_full_disk_is_an_error_never_a_panic() {
     }
     // Standard output on /dev/full: exit 1 with the reason (the device is only opened).
     for (bin, args) in [
-        (
-            evaluator(),
-            &["query", "--r", "0.5", "--gap", "0.01", "--theta", "30", "--suction", "10"][..],
-        ),
-        (
-            tablegen(),
-            &["solve", "--r", "0.5", "--gap", "0.01", "--theta", "30", "--suction", "10"][..],
-        ),
+        (evaluator(), &["query", "--r", "0.5", "--gap", "0.01", "--theta", "30", "--h", "10"][..]),
+        (tablegen(), &["solve", "--r", "0.5", "--gap", "0.01", "--theta", "30", "--h", "10"][..]),
     ] {
         let mut bin = bin;
         let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
@@ -491,8 +485,8 @@ fn a_second_build_to_the_same_path_says_another_build_is_running() {
 fn huge_numbers_in_messages_are_short() {
     // 1e300 was printed with its 301 digits.
     for (args, want) in [
-        (&["query", "--r", "2e300", "--gap", "0", "--suction", "10"][..], "invalid r = 2e300"),
-        (&["query", "--r", "0.5", "--gap", "0", "--suction", "1e300"][..], "H = 1e300 is outside"),
+        (&["query", "--r", "2e300", "--gap", "0", "--h", "10"][..], "invalid r = 2e300"),
+        (&["query", "--r", "0.5", "--gap", "0", "--h", "1e300"][..], "H = 1e300 is outside"),
     ] {
         let (c, _, err) = text(&evaluator().args(args).output().unwrap());
         assert!(c == 1 || c == 2, "{err}");
@@ -534,7 +528,7 @@ fn dev_stdout_redirected_to_a_file_is_written_in_place() {
     assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
     let got = std::fs::read_to_string(&f).unwrap();
     assert!(
-        got.starts_with("suction_pa,") && !got.contains("xxx"),
+        got.starts_with("# program: capbridge evaluator") && !got.contains("xxx"),
         "{}",
         &got[..got.len().min(300)]
     );

@@ -7,6 +7,8 @@
 //! line needs (no JSON, no terminal handling), while both binaries still print the same keys.
 #![deny(missing_docs)]
 
+pub mod digest;
 pub mod progress;
 pub mod report;
 pub mod suction;
+pub mod tables;

@@ -152,7 +152,7 @@ fn volume_fields(fam: &VolumeFamily, b: &VolumeBridge) -> Map<String, Value> {
         "gap": m.gap.max(0.0),
         "volume": m.volume,
         "force": m.force,
-        "suction": m.h,
+        "h": m.h,
         "delta1": m.delta1.to_degrees(),
         "delta2": m.delta2.map(f64::to_degrees),
         "wall_contact_radius": m.delta2.is_none().then_some(m.contact_radius.1),

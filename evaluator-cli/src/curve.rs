@@ -1,9 +1,10 @@
 //! `evaluator curve`: options, loading, output (CSV, JSON, charts), batches.
 
+use crate::record;
 use charts::save_svg;
 use clap::{Args, ValueEnum};
 use evaluator::measured;
-use evaluator::retention::{self, Material, Point, Scene, Source, WaterPath};
+use evaluator::retention::{self, Material, Point, SampleVolume, Scene, Source, WaterPath};
 use packing::{Format, Input, LengthUnit, LoadOptions};
 use rayon::prelude::*;
 use serde_json::{json, Value};
@@ -90,13 +91,24 @@ pub struct CurveArgs {
     /// Contact lists: number of grains when the header lacks it.
     #[arg(long)]
     grains: Option<usize>,
+    /// Sample volume (grains and voids) in the file's length unit cubed, for packings without
+    /// a periodic cell or box (CSV, Yade export.text), or to override the file's box.
+    #[arg(long, conflicts_with_all = ["porosity", "grains_box"])]
+    sample_volume: Option<f64>,
+    /// The sample's measured porosity, in (0, 1): the volume is the grains' over (1 - n).
+    #[arg(long, conflicts_with = "grains_box")]
+    porosity: Option<f64>,
+    /// The sample volume is the grains' bounding box (walls touching the outer grains).
+    #[arg(long)]
+    grains_box: bool,
     /// One JSON object per packing (an array for a batch) instead of CSV.
     #[arg(long)]
     json: bool,
-    /// Write the CSV (or JSON) here instead of stdout (one packing).
-    #[arg(long)]
+    /// Write the CSV (or JSON) here instead of stdout (`-`: stdout).
+    #[arg(long, short = 'o', conflicts_with = "out_dir")]
     out: Option<PathBuf>,
-    /// Batch: write NAME.csv per packing and summary.csv into this directory.
+    /// Write NAME.csv (or NAME.json) per packing and summary.csv into this directory; nothing
+    /// is printed on stdout then.
     #[arg(long)]
     out_dir: Option<PathBuf>,
     /// Draw the retention curve (log suction against Sr, pendular-validity on the right): .svg or .png.
@@ -111,6 +123,9 @@ pub struct CurveArgs {
     /// Print load and compute times on stderr.
     #[arg(long)]
     timing: bool,
+    /// No progress bar and no notes on stderr (errors are still printed).
+    #[arg(long, short = 'q')]
+    quiet: bool,
     /// Use the pair-by-pair slab path (the one before the scene-level Chebyshev structure),
     /// for benchmarks and comparisons.
     #[arg(long, hide = true)]
@@ -175,74 +190,24 @@ fn load_options(a: &CurveArgs) -> LoadOptions {
 /// The scene of one packing file, with the pair reach set by the rupture gap at the lowest
 /// suction (the largest gap any bridge of the curve can span).
 /// The scene of one packing file.
-fn scene(
-    path: &Path,
-    a: &CurveArgs,
-    m: &Material,
-    table: Option<&Table>,
-    s_min: f64,
-) -> Result<(Scene, Vec<String>), Fail> {
-    match Input::load(path, &load_options(a)).map_err(|e| Fail(4, e.to_string()))? {
+fn scene(path: &Path, a: &CurveArgs, job: &Job, s_min: f64) -> Result<(Scene, Vec<String>), Fail> {
+    let opts = load_options(a);
+    match Input::load(path, &opts).map_err(|e| Fail(4, e.to_string()))? {
         Input::Contacts(c) => Ok((Scene::from_contacts(&c), vec![])),
         Input::Packing(p) => {
-            let wpath = match a.path {
-                PathArg::Drying => WaterPath::Drying,
-                PathArg::Wetting => WaterPath::Wetting { tolerance: a.contact_tolerance },
+            let unit3 = opts.unit.factor().powi(3);
+            let sample = match (a.sample_volume, a.porosity, a.grains_box) {
+                (Some(v), _, _) => SampleVolume::Given(v * unit3),
+                (_, Some(n), _) => SampleVolume::Porosity(n),
+                (_, _, true) => SampleVolume::GrainsBox,
+                _ => SampleVolume::FromFile,
             };
-            let sc = Scene::for_curve(&p, m, table, s_min, wpath)
-                .map_err(|e| Fail(4, format!("{}: {e}", path.display())))?;
+            let sc =
+                Scene::for_curve(&p, sample, &job.material, job.table.as_ref(), s_min, job.wpath)
+                    .map_err(|e| Fail(4, format!("{}: {e}", path.display())))?;
             Ok((sc, p.notes().to_vec()))
         }
     }
-}
-
-fn points_json(pts: &[Point]) -> Value {
-    Value::Array(
-        pts.iter()
-            .map(|p| {
-                json!({
-                    "suction_pa": p.suction_pa,
-                    "bridges": p.bridges,
-                    "bridges_per_grain": p.bridges_per_grain,
-                    "water_volume": p.water_volume,
-                    "saturation": p.saturation,
-                    "water_content_volumetric": p.water_content_volumetric,
-                    "water_content_gravimetric": p.water_content_gravimetric,
-                    "merged_fraction": p.merged_fraction,
-                    "capillary_stress_mean": p.capillary_stress_mean,
-                    "capillary_stress_deviator": p.capillary_stress_deviator,
-                    "capillary_stress_tensor": p.stress,
-                    "exact_fallback_pairs": p.exact_fallback_pairs,
-                })
-            })
-            .collect(),
-    )
-}
-
-fn csv(pts: &[Point]) -> String {
-    let mut s = String::from(
-        "suction_pa,bridges,bridges_per_grain,water_volume_m3,saturation,water_content_volumetric,\
-         water_content_gravimetric,merged_fraction,capillary_stress_mean_pa,capillary_stress_deviator_pa,exact_fallback_pairs\n",
-    );
-    let o = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.8e}"));
-    for p in pts {
-        let _ = writeln!(
-            s,
-            "{:.6e},{},{:.6},{:.8e},{:.8e},{:.8e},{:.8e},{},{},{},{}",
-            p.suction_pa,
-            p.bridges,
-            p.bridges_per_grain,
-            p.water_volume,
-            p.saturation,
-            p.water_content_volumetric,
-            p.water_content_gravimetric,
-            o(p.merged_fraction),
-            o(p.capillary_stress_mean),
-            o(p.capillary_stress_deviator),
-            p.exact_fallback_pairs
-        );
-    }
-    s
 }
 
 fn plot(
@@ -265,7 +230,7 @@ fn write_text(path: &Path, text: &str) -> Result<(), Fail> {
 }
 
 /// Runs `evaluator curve`.
-pub fn run(a: CurveArgs, default_table: PathBuf) -> ExitCode {
+pub fn run(a: CurveArgs, default_table: Result<PathBuf, String>) -> ExitCode {
     match run_inner(&a, default_table) {
         Ok(()) => ExitCode::SUCCESS,
         Err(Fail(code, m)) => {
@@ -275,41 +240,64 @@ pub fn run(a: CurveArgs, default_table: PathBuf) -> ExitCode {
     }
 }
 
-fn run_inner(a: &CurveArgs, default_table: PathBuf) -> Result<(), Fail> {
-    let t_start = Instant::now();
+/// What one `evaluator curve` run computes, from its checked arguments.
+struct Job {
+    suctions: Vec<f64>,
+    material: Material,
+    wpath: WaterPath,
+    files: Vec<PathBuf>,
+    measured: Option<measured::Measured>,
+    /// The table sliced at the contact angle (`None`: every pair exact).
+    table: Option<Table>,
+    /// The table file and its SHA-256, when a table is used.
+    table_file: Option<(PathBuf, String)>,
+    /// Seconds to load the table.
+    table_load_s: f64,
+}
+
+/// One packing's curve and what it took.
+struct Done {
+    name: String,
+    scene: Scene,
+    notes: Vec<String>,
+    points: Vec<Point>,
+    load_s: f64,
+    curve_s: f64,
+    how: retention::CurvePath,
+    measured_comparison: Option<Value>,
+}
+
+fn checked(name: &str, x: f64, ok: bool, must: &str) -> Result<(), Fail> {
+    if ok {
+        Ok(())
+    } else {
+        Err(Fail(2, format!("{name} {} must be {must}", tablegen::geometry::num(x))))
+    }
+}
+
+/// Checks every argument before any work (a plot with a bad extension was once refused only
+/// after the curves were computed) and loads the table and the measured curve.
+fn job(a: &CurveArgs, default_table: Result<PathBuf, String>) -> Result<Job, Fail> {
+    let t0 = Instant::now();
     let suctions = clikit::suction::parse(&a.suction).map_err(|m| Fail(2, m))?;
-    if !(a.surface_tension > 0.0 && a.surface_tension.is_finite()) {
-        return Err(Fail(
-            2,
-            format!("--surface-tension {} must be > 0", tablegen::geometry::num(a.surface_tension)),
-        ));
+    let positive = |x: f64| x > 0.0 && x.is_finite();
+    checked("--surface-tension", a.surface_tension, positive(a.surface_tension), "> 0")?;
+    checked("--grain-density", a.grain_density, positive(a.grain_density), "> 0")?;
+    checked("--theta", a.theta, (0.0..90.0).contains(&a.theta), "in [0, 90) degrees")?;
+    let tol = a.contact_tolerance;
+    checked("--contact-tolerance", tol, tol >= 0.0 && tol.is_finite(), "finite and >= 0")?;
+    if let Some(v) = a.sample_volume {
+        checked("--sample-volume", v, positive(v), "finite and > 0")?;
     }
-    if !(a.grain_density > 0.0 && a.grain_density.is_finite()) {
-        return Err(Fail(
-            2,
-            format!("--grain-density {} must be > 0", tablegen::geometry::num(a.grain_density)),
-        ));
+    if let Some(n) = a.porosity {
+        checked("--porosity", n, n > 0.0 && n < 1.0, "in (0, 1)")?;
     }
-    if !(0.0..90.0).contains(&a.theta) {
-        return Err(Fail(
-            2,
-            format!("--theta {} must be in [0, 90) degrees", tablegen::geometry::num(a.theta)),
-        ));
-    }
-    if !(a.contact_tolerance >= 0.0 && a.contact_tolerance.is_finite()) {
-        return Err(Fail(
-            2,
-            format!("--contact-tolerance {:e} must be finite and >= 0", a.contact_tolerance),
-        ));
-    }
-    // Every argument is checked before the work (a plot with a bad extension was refused only
-    // after the curves were computed).
     if let Some(p) = &a.plot {
         if !matches!(p.extension().and_then(|e| e.to_str()), Some("svg" | "png")) {
             return Err(Fail(2, format!("--plot {}: must end in .svg or .png", p.display())));
         }
     }
-    let m = Material {
+    let material = Material {
         theta_deg: a.theta,
         surface_tension: a.surface_tension,
         grain_density: a.grain_density,
@@ -321,209 +309,265 @@ fn run_inner(a: &CurveArgs, default_table: PathBuf) -> Result<(), Fail> {
         "mpa" => 1e6,
         u => return Err(Fail(2, format!("--measured-unit {u:?}: Pa, kPa or MPa"))),
     };
-    let meas = match &a.measured {
+    let measured = match &a.measured {
         Some(p) => Some(measured::load(p, meas_unit).map_err(|e| Fail(4, e))?),
         None => None,
     };
     let files = expand(&a.packings)?;
-    let table = if a.direct {
-        None
-    } else {
-        let p = a.table.clone().unwrap_or(default_table);
+    let (mut table, mut table_file) = (None, None);
+    if !a.direct {
+        let p = a.table.clone().map_or(default_table, Ok).map_err(|e| Fail(3, e))?;
+        let bytes = std::fs::read(&p).map_err(|e| Fail(3, format!("{}: {e}", p.display())))?;
         let t = Table::load_complete(&p).map_err(|e| Fail(3, e.to_string()))?;
         // A table for another contact angle is an error, not a silent extrapolation; with
         // --fallback-exact every pair is solved exactly then, as for any pair outside the table.
         match t.slice_theta(a.theta) {
-            Ok(t) => Some(t),
-            Err(e) if a.fallback_exact => {
-                eprintln!(
-                    "evaluator: {}: {e}: every pair is solved exactly (--fallback-exact)",
-                    p.display()
-                );
-                None
+            Ok(t) => {
+                table = Some(t);
+                table_file = Some((p, clikit::digest::sha256_hex(&bytes)));
             }
+            Err(e) if a.fallback_exact => eprintln!(
+                "evaluator: {}: {e}: every pair is solved exactly (--fallback-exact)",
+                p.display()
+            ),
             Err(e) => return Err(Fail(3, format!("{}: {e}", p.display()))),
         }
-    };
-    let t_loaded = t_start.elapsed();
-    let s_min = suctions.iter().copied().fold(f64::INFINITY, f64::min);
-    let src = match (&table, a.fallback_exact) {
-        (None, _) => Source::Exact,
-        (Some(t), false) => Source::Table(t),
-        (Some(t), true) => Source::TableOrExact(t),
-    };
+    }
     let wpath = match a.path {
         PathArg::Drying => WaterPath::Drying,
         PathArg::Wetting => WaterPath::Wetting { tolerance: a.contact_tolerance },
     };
-    let batch = files.len() > 1;
-    let bar = clikit::progress::Progress::new("curves", files.len(), !batch);
-    type One =
-        Result<(String, Scene, Vec<String>, Vec<Point>, f64, f64, retention::CurvePath), Fail>;
-    let results: Vec<One> = files
+    let table_load_s = t0.elapsed().as_secs_f64();
+    Ok(Job { suctions, material, wpath, files, measured, table, table_file, table_load_s })
+}
+
+/// The curve of one packing file.
+fn evaluate(a: &CurveArgs, job: &Job, file: &Path) -> Result<Done, Fail> {
+    let t0 = Instant::now();
+    let s_min = job.suctions.iter().copied().fold(f64::INFINITY, f64::min);
+    let (scene, notes) = scene(file, a, job, s_min)?;
+    let t1 = Instant::now();
+    let src = match (&job.table, a.fallback_exact) {
+        (None, _) => Source::Exact,
+        (Some(t), false) => Source::Table(t),
+        (Some(t), true) => Source::TableOrExact(t),
+    };
+    let what = format!(
+        "{}: {} pairs at {} suctions (--suction)",
+        file.display(),
+        scene.pairs.len(),
+        job.suctions.len()
+    );
+    let budget = |need| tablegen::limits::check_memory(&what, need);
+    let (points, how) = retention::curve_by(
+        &scene,
+        &job.material,
+        job.wpath,
+        src,
+        &job.suctions,
+        a.slab_path,
+        &budget,
+    )
+    .map_err(|e| match e {
+        retention::EvalError::Memory(m) => Fail(2, m),
+        e => Fail(1, format!("{}: {e}", file.display())),
+    })?;
+    if let Some((p, field)) = points.iter().find_map(|p| p.non_finite().map(|n| (p, n))) {
+        return Err(Fail(
+            1,
+            format!(
+                "{}: the curve at {:e} Pa has a non-finite {field}: not printed",
+                file.display(),
+                p.suction_pa
+            ),
+        ));
+    }
+    let name = file.display().to_string();
+    let measured_comparison = job.measured.as_ref().and_then(|mm| {
+        let c: Vec<(f64, f64)> = points.iter().map(|p| (p.suction_pa, p.saturation)).collect();
+        measured::compare(&c, mm).map(|(n, rms, max)| {
+            json!({ "points": n, "rms_saturation_error": rms, "max_saturation_error": max })
+        })
+    });
+    Ok(Done {
+        name,
+        scene,
+        notes,
+        points,
+        load_s: (t1 - t0).as_secs_f64(),
+        curve_s: t1.elapsed().as_secs_f64(),
+        how,
+        measured_comparison,
+    })
+}
+
+/// The inputs every curve of the run shares.
+fn common_meta(a: &CurveArgs, job: &Job) -> record::Meta {
+    let m = &job.material;
+    let mut v: record::Meta = vec![
+        ("program", json!(concat!("capbridge evaluator ", env!("CARGO_PKG_VERSION")))),
+        ("model", json!("pendular bridges at one suction")),
+        ("path", json!(if matches!(a.path, PathArg::Drying) { "drying" } else { "wetting" })),
+        ("theta_deg", json!(m.theta_deg)),
+        ("surface_tension_n_per_m", json!(m.surface_tension)),
+        ("grain_density_kg_per_m3", json!(m.grain_density)),
+        ("water_density_kg_per_m3", json!(m.water_density)),
+    ];
+    if matches!(a.path, PathArg::Wetting) {
+        v.push(("contact_tolerance", json!(a.contact_tolerance)));
+    }
+    let source = match (&job.table, a.fallback_exact) {
+        (None, _) => "exact solver for every pair",
+        (Some(_), false) => "table",
+        (Some(_), true) => "table, exact solver outside it",
+    };
+    v.push(("source", json!(source)));
+    if let Some((p, digest)) = &job.table_file {
+        v.push(("table", json!(p.display().to_string())));
+        v.push(("table_sha256", json!(digest)));
+    }
+    v.push(("capillary_stress_sign", json!(record::STRESS_CONVENTION)));
+    v
+}
+
+/// The facts of one packing's curve.
+fn facts(d: &Done) -> record::Meta {
+    let sc = &d.scene;
+    vec![
+        ("grains", json!(sc.grains)),
+        ("candidate_pairs", json!(sc.pairs.len())),
+        ("sample_volume_m3", json!(sc.cell_volume)),
+        ("sample_volume_source", json!(sc.volume_source.name())),
+        ("porosity", json!(1.0 - sc.grains_volume / sc.cell_volume)),
+        ("measured_comparison", d.measured_comparison.clone().unwrap_or(Value::Null)),
+    ]
+}
+
+fn run_inner(a: &CurveArgs, default_table: Result<PathBuf, String>) -> Result<(), Fail> {
+    let job = job(a, default_table)?;
+    let batch = job.files.len() > 1;
+    let bar = clikit::progress::Progress::new("curves", job.files.len(), !batch || a.quiet);
+    let results: Vec<Result<Done, Fail>> = job
+        .files
         .par_iter()
         .map(|f| {
-            let t0 = Instant::now();
-            let (sc, notes) = scene(f, a, &m, table.as_ref(), s_min)?;
-            let t1 = Instant::now();
-            let what = format!(
-                "{}: {} pairs at {} suctions (--suction)",
-                f.display(),
-                sc.pairs.len(),
-                suctions.len()
-            );
-            let budget = |need| tablegen::limits::check_memory(&what, need);
-            let (pts, how) =
-                retention::curve_by(&sc, &m, wpath, src, &suctions, a.slab_path, &budget).map_err(
-                    |e| match e {
-                        retention::EvalError::Memory(m) => Fail(2, m),
-                        e => Fail(1, format!("{}: {e}", f.display())),
-                    },
-                )?;
-            if let Some((p, field)) = pts.iter().find_map(|p| p.non_finite().map(|n| (p, n))) {
-                return Err(Fail(
-                    1,
-                    format!(
-                        "{}: the curve at {:e} Pa has a non-finite {field}: not printed",
-                        f.display(),
-                        p.suction_pa
-                    ),
-                ));
-            }
-            let t2 = Instant::now();
+            let d = evaluate(a, &job, f);
             bar.add(1);
-            Ok((
-                f.display().to_string(),
-                sc,
-                notes,
-                pts,
-                (t1 - t0).as_secs_f64(),
-                (t2 - t1).as_secs_f64(),
-                how,
-            ))
+            d
         })
         .collect();
     bar.finish();
-    let mut done = Vec::new();
-    for r in results {
-        done.push(r?);
-    }
-    for (name, _, notes, _, _, _, _) in &done {
-        for n in notes {
-            eprintln!("evaluator: {name}: {n}");
+    let done = results.into_iter().collect::<Result<Vec<Done>, Fail>>()?;
+    if !a.quiet {
+        for d in &done {
+            for n in &d.notes {
+                eprintln!("evaluator: {}: {n}", d.name);
+            }
+            match (&job.measured, &d.measured_comparison) {
+                (Some(_), Some(c)) => eprintln!(
+                    "measured vs {}: {} points in range, RMS error in Sr {:.4}, max {:.4}",
+                    d.name,
+                    c["points"],
+                    c["rms_saturation_error"].as_f64().unwrap_or(f64::NAN),
+                    c["max_saturation_error"].as_f64().unwrap_or(f64::NAN)
+                ),
+                (Some(_), None) => eprintln!(
+                    "measured vs {}: no measured point inside the computed suction range",
+                    d.name
+                ),
+                _ => {}
+            }
         }
     }
     if a.timing {
-        for (name, sc, _, pts, tl, tc, how) in &done {
+        for d in &done {
             eprintln!(
-                "timing: {name}: {} grains, {} candidate pairs, {} suctions: load + pairs {:.2} ms, curve {:.2} ms ({}); table load {:.2} ms",
-                sc.grains,
-                sc.pairs.len(),
-                pts.len(),
-                tl * 1e3,
-                tc * 1e3,
-                match how {
+                "timing: {}: {} grains, {} candidate pairs, {} suctions: load + pairs {:.2} ms, curve {:.2} ms ({}); table load {:.2} ms",
+                d.name,
+                d.scene.grains,
+                d.scene.pairs.len(),
+                d.points.len(),
+                d.load_s * 1e3,
+                d.curve_s * 1e3,
+                match d.how {
                     _ if a.direct => "exact solver",
                     retention::CurvePath::Chebyshev => "Chebyshev path",
                     retention::CurvePath::Slabs => "slab path",
                 },
-                t_loaded.as_secs_f64() * 1e3
+                job.table_load_s * 1e3
             );
         }
     }
-    // Measured comparison, one per packing (a batch's JSON carries each packing's own).
-    let mut cmps: std::collections::HashMap<String, Value> = Default::default();
-    if let Some(mm) = &meas {
-        for (name, _, _, pts, _, _, _) in &done {
-            let c: Vec<(f64, f64)> = pts.iter().map(|p| (p.suction_pa, p.saturation)).collect();
-            match measured::compare(&c, mm) {
-                Some((n, rms, max)) => {
-                    eprintln!("measured vs {name}: {n} points in range, RMS error in Sr {rms:.4}, max {max:.4}");
-                    cmps.insert(
-                        name.clone(),
-                        json!({ "points": n, "rms_saturation_error": rms, "max_saturation_error": max }),
-                    );
-                }
-                None => eprintln!(
-                    "measured vs {name}: no measured point inside the computed suction range"
-                ),
-            }
-        }
-    }
-    let object = |name: &str, sc: &Scene, pts: &[Point]| {
-        json!({
-            "packing": name,
-            "grains": sc.grains,
-            "candidate_pairs": sc.pairs.len(),
-            "cell_volume": sc.cell_volume,
-            "porosity": 1.0 - sc.grains_volume / sc.cell_volume,
-            "theta_deg": m.theta_deg,
-            "surface_tension": m.surface_tension,
-            "path": if matches!(a.path, PathArg::Drying) { "drying" } else { "wetting" },
-            "source": if table.is_none() { "exact".to_string() } else { a.table.as_ref().map_or("default table".into(), |p| p.display().to_string()) },
-            "measured_comparison": cmps.get(name).cloned().unwrap_or(Value::Null),
-            "points": points_json(pts),
-        })
+    let common = common_meta(a, &job);
+    let json_of = |d: &Done| record::curve_json(&common, &d.name, &facts(d), &d.points);
+    let csv_of = |ds: &[&Done]| {
+        let curves: Vec<(String, record::Meta, &[Point])> =
+            ds.iter().map(|d| (d.name.clone(), facts(d), d.points.as_slice())).collect();
+        record::csv(&common, &curves)
     };
     if let Some(dir) = &a.out_dir {
         std::fs::create_dir_all(dir).map_err(|e| Fail(1, format!("{}: {e}", dir.display())))?;
         let mut summary = String::from(
             "packing,grains,pairs,suctions,sr_at_min_suction,sr_at_max_suction,output\n",
         );
-        for (name, sc, _, pts, _, _, _) in &done {
-            let stem = Path::new(name)
+        for d in &done {
+            let stem = Path::new(&d.name)
                 .file_stem()
                 .map(|s| s.to_string_lossy().into_owned())
                 .unwrap_or("curve".into());
-            let out = dir.join(format!("{stem}.csv"));
-            write_text(&out, &csv(pts))?;
+            let (out, text) = if a.json {
+                (dir.join(format!("{stem}.json")), format!("{}\n", json_of(d)))
+            } else {
+                (dir.join(format!("{stem}.csv")), csv_of(&[d]))
+            };
+            write_text(&out, &text)?;
             let _ = writeln!(
                 summary,
-                "{name},{},{},{},{:.6e},{:.6e},{}",
-                sc.grains,
-                sc.pairs.len(),
-                pts.len(),
-                pts.first().map_or(0.0, |p| p.saturation),
-                pts.last().map_or(0.0, |p| p.saturation),
+                "{},{},{},{},{:.6e},{:.6e},{}",
+                d.name,
+                d.scene.grains,
+                d.scene.pairs.len(),
+                d.points.len(),
+                d.points.first().map_or(0.0, |p| p.saturation),
+                d.points.last().map_or(0.0, |p| p.saturation),
                 out.display()
             );
         }
-        write_text(&dir.join("summary.csv"), &summary)?;
-    }
-    let text = if a.json {
-        let objs: Vec<Value> =
-            done.iter().map(|(n, sc, _, pts, _, _, _)| object(n, sc, pts)).collect();
-        let v =
-            if batch { Value::Array(objs) } else { objs.into_iter().next().unwrap_or(Value::Null) };
-        format!("{v}\n")
-    } else if batch {
-        let mut s = String::new();
-        for (name, _, _, pts, _, _, _) in &done {
-            let _ = writeln!(s, "# {name}");
-            s += &csv(pts);
+        let summary_path = dir.join("summary.csv");
+        write_text(&summary_path, &summary)?;
+        if !a.quiet {
+            eprintln!("wrote {} curves and {}", done.len(), summary_path.display());
         }
-        s
     } else {
-        csv(&done[0].3)
-    };
-    match &a.out {
-        Some(p) => write_text(p, &text)?,
-        None => print!("{text}"),
+        let text = if a.json {
+            let objs: Vec<Value> = done.iter().map(json_of).collect();
+            let v = if batch {
+                Value::Array(objs)
+            } else {
+                objs.into_iter().next().unwrap_or(Value::Null)
+            };
+            format!("{v}\n")
+        } else {
+            csv_of(&done.iter().collect::<Vec<_>>())
+        };
+        match &a.out {
+            Some(p) => write_text(p, &text)?,
+            None => print!("{text}"),
+        }
     }
     if let Some(p) = &a.plot {
         let curves: Vec<(String, Vec<Point>)> = done
             .iter()
-            .map(|(n, _, _, pts, _, _, _)| {
-                (
-                    Path::new(n)
-                        .file_stem()
-                        .map_or(n.clone(), |s| s.to_string_lossy().into_owned()),
-                    pts.clone(),
-                )
+            .map(|d| {
+                let n = &d.name;
+                let stem = Path::new(n).file_stem();
+                (stem.map_or(n.clone(), |s| s.to_string_lossy().into_owned()), d.points.clone())
             })
             .collect();
-        plot(p, &curves, meas.as_ref()).map_err(|e| Fail(1, e))?;
-        eprintln!("wrote {}", p.display());
+        plot(p, &curves, job.measured.as_ref()).map_err(|e| Fail(1, e))?;
+        if !a.quiet {
+            eprintln!("wrote {}", p.display());
+        }
     }
     Ok(())
 }

@@ -17,20 +17,19 @@ macro_rules! println {
 
 mod curve;
 mod plot;
+mod record;
 mod study;
 
 use clap::{Parser, Subcommand};
 use clikit::report::table_json;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use tablegen::table::{Table, TableError, TableOutcome};
 
-/// The shipped default table (tables/default.h5 in the source tree), unless CAPBRIDGE_TABLE
-/// names another.
-fn default_table() -> PathBuf {
-    std::env::var_os("CAPBRIDGE_TABLE").map(PathBuf::from).unwrap_or_else(|| {
-        PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../tables/default.h5"))
-    })
+/// The default table (`default.h5`): $CAPBRIDGE_TABLE, next to the binary, the XDG data
+/// directories, then the source tree it was built from ([`clikit::tables::find`]).
+fn default_table() -> Result<PathBuf, String> {
+    clikit::tables::find("default.h5", Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/..")))
 }
 
 #[derive(Parser)]
@@ -67,9 +66,9 @@ enum Cmd {
         /// Contact angle in degrees.
         #[arg(long, default_value_t = 0.0)]
         theta: f64,
-        /// Reduced suction H = s R2 / sigma.
-        #[arg(long, allow_negative_numbers = true)]
-        suction: f64,
+        /// Reduced suction H = s R2 / sigma (dimensionless; `--suction` is always in Pa).
+        #[arg(long = "h", short = 'H', allow_negative_numbers = true)]
+        h: f64,
         /// Print one JSON object.
         #[arg(long)]
         json: bool,
@@ -81,8 +80,14 @@ fn main() -> ExitCode {
     match cli.cmd {
         Cmd::Curve(args) => curve::run(args, default_table()),
         Cmd::Study(args) => study::run(args, default_table()),
-        Cmd::Query { table, r, gap, theta, suction, json } => {
-            let path = table.unwrap_or_else(default_table);
+        Cmd::Query { table, r, gap, theta, h, json } => {
+            let path = match table.map_or_else(default_table, Ok) {
+                Ok(p) => p,
+                Err(e) => {
+                    eprintln!("evaluator: {e}");
+                    return ExitCode::from(3);
+                }
+            };
             let t = match Table::load_complete(&path) {
                 Ok(t) => t,
                 Err(e) => {
@@ -90,7 +95,7 @@ fn main() -> ExitCode {
                     return ExitCode::from(3);
                 }
             };
-            let res = t.query(r, gap, theta, suction);
+            let res = t.query(r, gap, theta, h);
             if let Err(e) = &res {
                 eprintln!("evaluator: {e}");
             }
@@ -102,7 +107,7 @@ fn main() -> ExitCode {
                     return ExitCode::from(1);
                 }
             }
-            let inputs = [("r", r), ("gap", gap), ("theta", theta), ("suction", suction)];
+            let inputs = [("r", r), ("gap", gap), ("theta", theta), ("h", h)];
             if json {
                 println!("{}", table_json(&inputs, &res));
             } else {

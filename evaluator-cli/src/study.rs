@@ -6,7 +6,7 @@
 use charts::save_svg;
 use clap::Args;
 use evaluator::measured;
-use evaluator::retention::{self, Material, Point, Scene, Source, WaterPath};
+use evaluator::retention::{self, Material, Point, SampleVolume, Scene, Source, WaterPath};
 use packing::{Input, LoadOptions};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -39,7 +39,7 @@ pub struct StudyArgs {
     #[arg(long)]
     table: Option<PathBuf>,
     /// Output directory.
-    #[arg(long, default_value = "docs/study")]
+    #[arg(long = "out-dir", default_value = "docs/study")]
     out: PathBuf,
 }
 
@@ -53,8 +53,10 @@ struct Run {
 
 fn load_scene(path: &str, table: &Table, m: &Material, s_lo: f64) -> Result<Scene, String> {
     match Input::load(path, &LoadOptions::default()).map_err(|e| e.to_string())? {
-        Input::Packing(p) => Scene::for_curve(&p, m, Some(table), s_lo, WaterPath::Drying)
-            .map_err(|e| format!("{path}: {e}")),
+        Input::Packing(p) => {
+            Scene::for_curve(&p, SampleVolume::FromFile, m, Some(table), s_lo, WaterPath::Drying)
+                .map_err(|e| format!("{path}: {e}"))
+        }
         Input::Contacts(c) => Ok(Scene::from_contacts(&c)),
     }
 }
@@ -79,7 +81,7 @@ fn pendular_onset(points: &[Point]) -> Option<f64> {
     p.get(k + 1).map(|q| q.suction_pa)
 }
 
-pub fn run(a: StudyArgs, default_table: PathBuf) -> ExitCode {
+pub fn run(a: StudyArgs, default_table: Result<PathBuf, String>) -> ExitCode {
     match run_inner(&a, default_table) {
         Ok(()) => ExitCode::SUCCESS,
         Err((code, m)) => {
@@ -89,10 +91,10 @@ pub fn run(a: StudyArgs, default_table: PathBuf) -> ExitCode {
     }
 }
 
-fn run_inner(a: &StudyArgs, default_table: PathBuf) -> Result<(), (u8, String)> {
+fn run_inner(a: &StudyArgs, default_table: Result<PathBuf, String>) -> Result<(), (u8, String)> {
     let suctions = clikit::suction::parse(&a.suction).map_err(|m| (2, m))?;
     let s_lo = suctions.iter().copied().fold(f64::INFINITY, f64::min);
-    let tpath = a.table.clone().unwrap_or(default_table);
+    let tpath = a.table.clone().map_or(default_table, Ok).map_err(|e| (3, e))?;
     let table = Table::load_complete(&tpath).map_err(|e| (3, e.to_string()))?;
     let meas = measured::load(&a.measured, 1e3).map_err(|e| (4, e))?;
     std::fs::create_dir_all(&a.out).map_err(|e| (1, format!("{}: {e}", a.out.display())))?;
@@ -171,23 +173,21 @@ fn run_inner(a: &StudyArgs, default_table: PathBuf) -> Result<(), (u8, String)> 
     )?;
     // CSVs and the summary.
     let mut summary = String::from(
-        "run,packing,theta_deg,surface_tension,sr_2kpa,sr_5kpa,sr_10kpa,sr_50kpa,pendular_from_pa,bridges_per_grain_10kpa\n",
+        "run,packing,theta_deg,surface_tension,sr_2kpa,sr_5kpa,sr_10kpa,sr_50kpa,pendular_from_pa,coordination_number_10kpa\n",
     );
     let all: Vec<&Run> = runs.iter().chain(mrun.iter()).collect();
     for (k, r) in all.iter().enumerate() {
-        let mut csv = String::from("suction_pa,saturation,water_content_gravimetric,bridges_per_grain,merged_fraction,capillary_stress_mean_pa\n");
-        for p in &r.points {
-            let _ = writeln!(
-                csv,
-                "{:.6e},{:.8e},{:.8e},{:.6},{:.6},{:.6e}",
-                p.suction_pa,
-                p.saturation,
-                p.water_content_gravimetric,
-                p.bridges_per_grain,
-                p.merged_fraction.unwrap_or(0.0),
-                p.capillary_stress_mean.unwrap_or(0.0)
-            );
-        }
+        let common: crate::record::Meta = vec![
+            (
+                "program",
+                serde_json::json!(concat!("capbridge evaluator study ", env!("CARGO_PKG_VERSION"))),
+            ),
+            ("run", serde_json::json!(r.label)),
+            ("theta_deg", serde_json::json!(r.theta)),
+            ("surface_tension_n_per_m", serde_json::json!(r.sigma)),
+            ("capillary_stress_sign", serde_json::json!(crate::record::STRESS_CONVENTION)),
+        ];
+        let csv = crate::record::csv(&common, &[(r.packing.clone(), vec![], r.points.as_slice())]);
         let file = format!("run-{k:02}.csv");
         save_svg(a.out.join(&file), &csv).map_err(|e| (1, format!("{file}: {e}")))?;
         let f = |s: f64| sr_at(&r.points, s).map_or(String::new(), |v| format!("{v:.6e}"));
@@ -199,7 +199,7 @@ fn run_inner(a: &StudyArgs, default_table: PathBuf) -> Result<(), (u8, String)> 
                     .abs()
                     .total_cmp(&(y.suction_pa.ln() - 1e4f64.ln()).abs())
             })
-            .map_or(0.0, |p| p.bridges_per_grain);
+            .map_or(0.0, |p| p.coordination_number);
         let _ = writeln!(
             summary,
             "{},{},{},{},{},{},{},{},{},{:.3}",

@@ -876,7 +876,7 @@ pub fn curve(
         out[oj] = Some(Point {
             suction_pa: suctions_pa[oj],
             bridges: bridges[j],
-            bridges_per_grain: bridges[j] as f64 / g,
+            coordination_number: 2.0 * bridges[j] as f64 / g,
             water_volume: w,
             saturation: w / vv,
             water_content_volumetric: w / scene.cell_volume,

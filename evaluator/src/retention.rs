@@ -78,6 +78,100 @@ pub struct Scene {
     pub cell_volume: f64,
     /// Volume of the grains, m^3.
     pub grains_volume: f64,
+    /// Where `cell_volume` came from (every output says it).
+    pub volume_source: VolumeSource,
+}
+
+/// How the sample's total volume (grains and voids) is known: the saturation needs the void
+/// volume, which a packing without a periodic cell or box does not give.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SampleVolume {
+    /// The packing file's periodic cell or box (an error when it has neither).
+    FromFile,
+    /// Stated, m^3.
+    Given(f64),
+    /// From a measured porosity n: V = V_grains / (1 - n).
+    Porosity(f64),
+    /// The grains' axis-aligned bounding box (centres +- radii): walls touching the outer grains.
+    GrainsBox,
+}
+
+/// Where a scene's total volume came from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum VolumeSource {
+    /// The packing's periodic cell.
+    PeriodicCell,
+    /// The packing file's (non-periodic) box.
+    FileBox,
+    /// Stated by the caller ([`SampleVolume::Given`]).
+    Given,
+    /// From a stated porosity ([`SampleVolume::Porosity`]).
+    Porosity,
+    /// The grains' bounding box ([`SampleVolume::GrainsBox`]).
+    GrainsBox,
+    /// The header of a contact list.
+    ContactList,
+}
+
+impl VolumeSource {
+    /// The name used in outputs (`sample_volume_source`).
+    pub fn name(self) -> &'static str {
+        match self {
+            VolumeSource::PeriodicCell => "periodic cell",
+            VolumeSource::FileBox => "box of the packing file",
+            VolumeSource::Given => "stated volume",
+            VolumeSource::Porosity => "stated porosity",
+            VolumeSource::GrainsBox => "bounding box of the grains",
+            VolumeSource::ContactList => "contact list header",
+        }
+    }
+}
+
+impl SampleVolume {
+    /// The total volume of packing `p` (m^3) and where it came from.
+    ///
+    /// # Errors
+    /// A packing without a cell or box under [`SampleVolume::FromFile`]; a stated volume that is
+    /// not finite and > 0, or a porosity outside (0, 1).
+    pub fn of(self, p: &Packing) -> Result<(f64, VolumeSource), String> {
+        match self {
+            SampleVolume::FromFile => {
+                let v = p.volume().map_err(|_| {
+                    "the packing has no periodic cell or box: its void volume is unknown (state \
+                     it: --sample-volume, --porosity or --grains-box)"
+                        .to_string()
+                })?;
+                let src = match p.domain() {
+                    packing::Domain::Periodic(_) => VolumeSource::PeriodicCell,
+                    _ => VolumeSource::FileBox,
+                };
+                Ok((v, src))
+            }
+            SampleVolume::Given(v) if v > 0.0 && v.is_finite() => Ok((v, VolumeSource::Given)),
+            SampleVolume::Given(v) => {
+                Err(format!("sample volume {v:e} m3: must be finite and > 0"))
+            }
+            SampleVolume::Porosity(n) if n > 0.0 && n < 1.0 => {
+                Ok((p.grains_volume() / (1.0 - n), VolumeSource::Porosity))
+            }
+            SampleVolume::Porosity(n) => Err(format!("porosity {n}: must be in (0, 1)")),
+            SampleVolume::GrainsBox => {
+                let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+                for s in p.spheres() {
+                    for k in 0..3 {
+                        lo[k] = lo[k].min(s.pos[k] - s.radius);
+                        hi[k] = hi[k].max(s.pos[k] + s.radius);
+                    }
+                }
+                let v = (0..3).map(|k| hi[k] - lo[k]).product::<f64>();
+                if v > 0.0 && v.is_finite() {
+                    Ok((v, VolumeSource::GrainsBox))
+                } else {
+                    Err("the grains' bounding box has no volume".into())
+                }
+            }
+        }
+    }
 }
 
 /// Why a curve could not be computed.
@@ -133,8 +227,9 @@ pub struct Point {
     pub suction_pa: f64,
     /// Number of bridges.
     pub bridges: usize,
-    /// Bridges per grain (each bridge counted once).
-    pub bridges_per_grain: f64,
+    /// Capillary coordination number: bridges per grain with each bridge counted at both of
+    /// its grains (2 bridges / grains), as soil and DEM people count contacts.
+    pub coordination_number: f64,
     /// Water volume, m^3.
     pub water_volume: f64,
     /// Degree of saturation Vw / Vv.
@@ -160,7 +255,7 @@ impl Point {
     /// one as a number.
     pub fn non_finite(&self) -> Option<&'static str> {
         let mut fields = vec![
-            ("bridges_per_grain", self.bridges_per_grain),
+            ("coordination_number", self.coordination_number),
             ("water_volume", self.water_volume),
             ("saturation", self.saturation),
             ("water_content_volumetric", self.water_content_volumetric),
@@ -181,22 +276,22 @@ impl Scene {
     /// `suctions_pa`: D <= `reach(R1, R2)`.
     ///
     /// # Errors
-    /// When the packing has no volume or the pair search fails.
+    /// When the sample's volume is unknown ([`SampleVolume::of`]) or the pair search fails.
     pub fn from_packing(
         p: &Packing,
+        sample: SampleVolume,
         reach: impl Fn(f64, f64) -> f64,
         max_reach: f64,
     ) -> Result<Scene, String> {
-        let cell_volume = p.volume().map_err(|_| {
-            "the packing has no periodic cell or box: its void volume is unknown".to_string()
-        })?;
+        let (cell_volume, volume_source) = sample.of(p)?;
         // Porosity 1 - grains / cell must be > 0: no void would give a negative or infinite
         // saturation.
         let grains_volume = p.grains_volume();
         if !(grains_volume < cell_volume) {
             return Err(format!(
                 "the grains' volume {grains_volume:.6e} m3 is not less than the cell's volume \
-                 {cell_volume:.6e} m3 (porosity {:.4}): check the length unit and the cell",
+                 {cell_volume:.6e} m3 ({}; porosity {:.4}): check the length unit and the cell",
+                volume_source.name(),
                 1.0 - grains_volume / cell_volume
             ));
         }
@@ -228,7 +323,13 @@ impl Scene {
                 }
             })
             .collect();
-        Ok(Scene { pairs: out, grains: p.spheres().len(), cell_volume, grains_volume })
+        Ok(Scene {
+            pairs: out,
+            grains: p.spheres().len(),
+            cell_volume,
+            grains_volume,
+            volume_source,
+        })
     }
 
     /// The candidate pairs of a packing for a drying curve from suction `s_min` (Pa) up, or
@@ -239,6 +340,7 @@ impl Scene {
     /// As [`Scene::from_packing`].
     pub fn for_curve(
         p: &Packing,
+        sample: SampleVolume,
         m: &Material,
         table: Option<&Table>,
         s_min: f64,
@@ -249,10 +351,11 @@ impl Scene {
         let (th, sg) = (m.theta_deg, m.surface_tension);
         match path {
             WaterPath::Wetting { tolerance } => {
-                Scene::from_packing(p, |a, b| tolerance * a.max(b), tolerance * st.max)
+                Scene::from_packing(p, sample, |a, b| tolerance * a.max(b), tolerance * st.max)
             }
             WaterPath::Drying => Scene::from_packing(
                 p,
+                sample,
                 |a, b| bridge_reach(table, th, sg, s_min, a, b),
                 max_bridge_reach(table, th, sg, s_min, st.min, st.max),
             ),
@@ -281,6 +384,7 @@ impl Scene {
             grains: c.grains(),
             cell_volume: c.cell_volume(),
             grains_volume: c.grains_volume(),
+            volume_source: VolumeSource::ContactList,
         }
     }
 }
@@ -550,7 +654,7 @@ pub fn curve_slabs(
             Point {
                 suction_pa: suctions_pa[j],
                 bridges: total.bridges[j],
-                bridges_per_grain: total.bridges[j] as f64 / scene.grains.max(1) as f64,
+                coordination_number: 2.0 * total.bridges[j] as f64 / scene.grains.max(1) as f64,
                 water_volume: vw,
                 saturation: vw / vv,
                 water_content_volumetric: vw / scene.cell_volume,

@@ -2,7 +2,7 @@
 //! solver (`--direct`), against the slab path it replaced, and the facts it rests on: rupture
 //! gaps and filling angles fall with suction.
 
-use evaluator::retention::{self, Material, Point, Scene, Source, WaterPath};
+use evaluator::retention::{self, Material, Point, SampleVolume, Scene, Source, WaterPath};
 use packing::{LoadOptions, Packing};
 use tablegen::table::Table;
 use tablegen::{BridgeSpec, Outcome, SolveOptions};
@@ -28,7 +28,7 @@ fn material(theta: f64) -> Material {
 
 fn scene(packing: &str, m: &Material, t: &Table, s_min: f64, path: WaterPath) -> Scene {
     let p = Packing::load(data(packing), &LoadOptions::default()).unwrap();
-    Scene::for_curve(&p, m, Some(t), s_min, path).unwrap()
+    Scene::for_curve(&p, SampleVolume::FromFile, m, Some(t), s_min, path).unwrap()
 }
 
 fn rel(a: f64, b: f64) -> f64 {

@@ -2,7 +2,7 @@
 //! and on aarch64) against the SIMD ones chosen at run time. Its own test binary: it sets the
 //! process-wide `CAPBRIDGE_PORTABLE`.
 
-use evaluator::retention::{self, Material, Scene, Source, WaterPath};
+use evaluator::retention::{self, Material, SampleVolume, Scene, Source, WaterPath};
 use packing::{LoadOptions, Packing};
 use tablegen::table::Table;
 
@@ -23,7 +23,8 @@ fn portable_and_simd_kernels_agree() {
     )
     .unwrap();
     let s = clikit::suction::parse("1:1000:25kPa").unwrap();
-    let sc = Scene::for_curve(&p, &m, Some(&t), s[0], WaterPath::Drying).unwrap();
+    let sc = Scene::for_curve(&p, SampleVolume::FromFile, &m, Some(&t), s[0], WaterPath::Drying)
+        .unwrap();
     let simd = evaluator::fast::curve(&sc, &m, WaterPath::Drying, &t, &s).unwrap();
     std::env::set_var("CAPBRIDGE_PORTABLE", "1");
     let portable = evaluator::fast::curve(&sc, &m, WaterPath::Drying, &t, &s).unwrap();

@@ -63,7 +63,7 @@ enum Cmd {
     /// the seed's Fig. 3 and the constant-volume rupture comparison.
     Compare {
         /// Output directory.
-        #[arg(long, default_value = "docs/methods")]
+        #[arg(long = "out-dir", default_value = "docs/methods")]
         out: PathBuf,
         /// Number of seeded bridges.
         #[arg(long, default_value_t = 400)]
@@ -111,7 +111,7 @@ enum Cmd {
     /// the exact constant-volume solver over (r, theta, V*): CSV, SVG and a Markdown summary.
     AuditVolume {
         /// Output directory.
-        #[arg(long, default_value = "docs/methods")]
+        #[arg(long = "out-dir", default_value = "docs/methods")]
         out: PathBuf,
     },
     /// The rupture gap D*_rupt at a suction (the fold), and the bridge there.
@@ -276,9 +276,9 @@ struct PairArgs {
     /// Contact angle theta in degrees, [0, 90).
     #[arg(long, default_value_t = 0.0)]
     theta: f64,
-    /// Reduced suction H = s R2 / sigma.
-    #[arg(long, allow_negative_numbers = true)]
-    suction: f64,
+    /// Reduced suction H = s R2 / sigma (dimensionless; `--suction` is always in Pa).
+    #[arg(long = "h", short = 'H', allow_negative_numbers = true)]
+    h: f64,
 }
 
 #[derive(Args, Clone, Copy)]
@@ -327,7 +327,7 @@ fn emit_volume(
             "status",
             "gap",
             "volume",
-            "suction",
+            "h",
             "force",
             "delta1",
             "delta2",
@@ -364,7 +364,7 @@ fn emit_volume(
 
 impl PairArgs {
     fn spec(&self) -> Result<BridgeSpec, SolveError> {
-        Ok(BridgeSpec::new(self.r, self.theta, self.suction)?)
+        Ok(BridgeSpec::new(self.r, self.theta, self.h)?)
     }
 }
 
@@ -381,8 +381,7 @@ fn main() -> ExitCode {
     match cli.cmd {
         Cmd::Solve { pair, gap, json, method: MethodArg::Exact, .. } => {
             let res = pair.spec().and_then(|s| solve(&s, gap, &SolveOptions::default()));
-            let inputs =
-                [("r", pair.r), ("gap", gap), ("theta", pair.theta), ("suction", pair.suction)];
+            let inputs = [("r", pair.r), ("gap", gap), ("theta", pair.theta), ("h", pair.h)];
             emit(&inputs, &res, json)
         }
         Cmd::Solve { pair, gap, json, method, degree } => {
@@ -392,11 +391,10 @@ fn main() -> ExitCode {
                 MethodArg::Polynomial => Method::Polynomial(degree),
                 MethodArg::Exact => Method::Exact,
             };
-            let res = BridgeSpec::new(pair.r, pair.theta, pair.suction)
+            let res = BridgeSpec::new(pair.r, pair.theta, pair.h)
                 .map_err(MethodError::Input)
                 .and_then(|s| m.solve(&s, gap));
-            let inputs =
-                [("r", pair.r), ("gap", gap), ("theta", pair.theta), ("suction", pair.suction)];
+            let inputs = [("r", pair.r), ("gap", gap), ("theta", pair.theta), ("h", pair.h)];
             emit_method(&inputs, &m.name(), &res, json)
         }
         Cmd::Compare { out, cases, seed, reps, map_gap_cells, map_h_cells } => {
@@ -448,7 +446,7 @@ fn main() -> ExitCode {
                 .spec()
                 .and_then(|s| rupture(&s, &SolveOptions::default()))
                 .map(Outcome::Bridge);
-            let inputs = [("r", pair.r), ("theta", pair.theta), ("suction", pair.suction)];
+            let inputs = [("r", pair.r), ("theta", pair.theta), ("h", pair.h)];
             emit(&inputs, &res, json)
         }
         Cmd::Profile { pair, gap, out, points } => {

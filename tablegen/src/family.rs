@@ -431,7 +431,7 @@ impl SuctionFamily {
     pub fn new(pair: Pair, h: f64, eps: f64) -> Result<Self, crate::SolveError> {
         use crate::SolveError;
         if !h.is_finite() {
-            return Err(InputError { field: "suction", value: h, allowed: "finite" }.into());
+            return Err(InputError { field: "h", value: h, allowed: "finite" }.into());
         }
         let gap = |t: f64| pair.member(t.exp(), h, eps).map(|m| m.gap);
         // Scan ln(delta1) from thin bridges to the end of the family.

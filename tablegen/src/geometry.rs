@@ -17,7 +17,7 @@ use std::fmt;
 /// Why an input was refused.
 #[derive(Clone, Debug, PartialEq)]
 pub struct InputError {
-    /// The offending field (`r`, `gap`, `theta`, `suction`, ...).
+    /// The offending field (`r`, `gap`, `theta`, `h` (the reduced suction H), ...).
     pub field: &'static str,
     /// The value given.
     pub value: f64,
@@ -73,7 +73,7 @@ impl BridgeSpec {
             });
         }
         if !h.is_finite() {
-            return Err(InputError { field: "suction", value: h, allowed: "finite" });
+            return Err(InputError { field: "h", value: h, allowed: "finite" });
         }
         let theta = theta_deg.to_radians();
         let c_theta = theta.cos() + 0.5 * h;

@@ -606,7 +606,7 @@ impl Table {
     /// assert!(table.query(0.7, 0.001, 30.0, 30.0).is_err()); // another contact angle
     /// ```
     pub fn query(&self, r: f64, gap: f64, theta: f64, h: f64) -> Result<TableOutcome, TableError> {
-        for (field, v) in [("r", r), ("gap", gap), ("theta", theta), ("suction", h)] {
+        for (field, v) in [("r", r), ("gap", gap), ("theta", theta), ("h", h)] {
             if !v.is_finite() {
                 return Err(TableError::Input(InputError { field, value: v, allowed: "finite" }));
             }
