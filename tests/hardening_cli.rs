@@ -219,7 +219,9 @@ fn packings_without_void_are_refused_naming_the_file() {
     assert!(out.is_empty(), "{out}");
     assert!(err.contains(dense.to_str().unwrap()), "{err}");
     assert!(
-        err.contains("is not less than the cell's volume 9.702990e-7 m3 (porosity -0.2411)"),
+        err.contains(
+            "is not less than the cell's volume 9.702990e-7 m3 (periodic cell; porosity -0.2411)"
+        ),
         "{err}"
     );
     // Porosity 0 to rounding (Sr was inf or huge): one grain whose volume is the cell's.
@@ -399,7 +401,7 @@ fn fallback_exact_solves_a_contact_angle_outside_the_table() {
     assert_eq!(c, 0, "{err}");
     assert!(err.contains("every pair is solved exactly (--fallback-exact)"), "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    assert_eq!(v["source"], "exact");
+    assert_eq!(v["source"], "exact solver for every pair");
     let d = evaluator()
         .args(["curve", &data(MONO), "--suction", "3kPa", "--theta", "70", "--direct", "--json"])
         .output()

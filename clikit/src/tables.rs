@@ -46,7 +46,7 @@ pub fn candidates(name: &str, source: &Path) -> Vec<PathBuf> {
 pub fn find(name: &str, source: &Path) -> Result<PathBuf, String> {
     let c = candidates(name, source);
     if let Some(p) = c.iter().find(|p| p.is_file()) {
-        return Ok(p.clone());
+        return Ok(std::fs::canonicalize(p).unwrap_or_else(|_| p.clone()));
     }
     let list: Vec<String> = c.iter().map(|p| format!("  {}", p.display())).collect();
     Err(format!(

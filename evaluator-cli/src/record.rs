@@ -82,7 +82,7 @@ fn meta_text(v: &Value) -> String {
 }
 
 /// One CSV of any number of curves: `# key: value` comment lines for `common` (the inputs), one
-/// `# packing NAME: ...` line per curve with its own facts, then a header and one row per point
+/// `# packing NAME: ...` line per curve with its own facts (those that are not null), then a header and one row per point
 /// with the packing's name first (several packings make one valid CSV; readers skip `#` lines,
 /// e.g. pandas' `comment="#"`).
 pub fn csv(common: &Meta, curves: &[(String, Meta, &[Point])]) -> String {
@@ -91,7 +91,11 @@ pub fn csv(common: &Meta, curves: &[(String, Meta, &[Point])]) -> String {
         let _ = writeln!(s, "# {k}: {}", meta_text(v));
     }
     for (name, facts, _) in curves {
-        let f: Vec<String> = facts.iter().map(|(k, v)| format!("{k}={}", meta_text(v))).collect();
+        let f: Vec<String> = facts
+            .iter()
+            .filter(|(_, v)| !v.is_null())
+            .map(|(k, v)| format!("{k}={}", meta_text(v)))
+            .collect();
         let _ = writeln!(s, "# packing {name}: {}", f.join(", "));
     }
     s += "packing";
