@@ -79,13 +79,17 @@ fn polynomial_fails_where_the_map_says() {
 #[test]
 fn no_method_returns_the_unstable_branch() {
     // Well inside the stable branch every answer must have delta1 beyond the exact fold's
-    // (the unstable bridge has a smaller filling angle than the fold).
+    // (the unstable bridge has a smaller filling angle than the fold). A method that refused
+    // every case would pass that vacuously: each must answer a stated number of the 12 cases.
+    let methods = [Method::Toroidal, Method::Gorge, Method::Polynomial(8), Method::Exact];
+    let mut answered = [0usize; 4];
     for (r, th, h) in [(1.0, 0.0, 10.0), (0.5, 30.0, 100.0), (0.8, 40.0, 1e3), (1.0, 20.0, 1.0)] {
         let spec = BridgeSpec::new(r, th, h).unwrap();
         let fold = rupture(&spec, &SolveOptions::default()).unwrap();
         for frac in [0.0, 0.4, 0.8] {
-            for m in [Method::Toroidal, Method::Gorge, Method::Polynomial(8), Method::Exact] {
+            for (k, &m) in methods.iter().enumerate() {
                 if let Ok(b) = method_bridge(m, &spec, frac * fold.rupture_gap) {
+                    answered[k] += 1;
                     assert!(
                         b.delta1 > fold.delta1,
                         "{} at r {r} theta {th} H {h} frac {frac}: delta1 {} below the fold's {}",
@@ -97,6 +101,9 @@ fn no_method_returns_the_unstable_branch() {
             }
         }
     }
+    eprintln!("answered of 12: toroidal, gorge, polynomial, exact = {answered:?}");
+    assert_eq!(answered[3], 12, "the exact solver answers every case");
+    assert!(answered[0] >= 9 && answered[1] >= 6 && answered[2] >= 6, "{answered:?}");
 }
 
 #[test]

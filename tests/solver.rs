@@ -3,7 +3,7 @@
 
 use tablegen::sample::{cases, Case};
 use tablegen::shooting::shoot;
-use tablegen::{rupture, solve, Bridge, BridgeSpec, Outcome, SolveOptions};
+use tablegen::{rupture, solve, Bridge, BridgeSpec, Outcome, SolveError, SolveOptions};
 
 fn bridge(spec: &BridgeSpec, gap: f64, opts: &SolveOptions) -> Bridge {
     match solve(spec, gap, opts).unwrap_or_else(|e| panic!("{spec:?} gap {gap}: {e}")) {
@@ -37,7 +37,9 @@ fn ode_second_formulation_agrees() {
             (shot.delta2.to_degrees() - b.delta2).abs() / b.delta2,
             shot.distance_residual.abs(),
             rel(shot.volume, b.volume),
-            rel(shot.force, b.force),
+            // At the far end of the integrated profile, not the start: the start's force is the
+            // solver's own formula on the solver's own start point, and could not disagree.
+            rel(shot.force_end, b.force),
         ];
         for k in 0..4 {
             worst[k] = worst[k].max(e[k]);
@@ -45,7 +47,7 @@ fn ode_second_formulation_agrees() {
         assert!(e[0] < 1e-9, "{c:?}: delta2 {} vs ODE {}", b.delta2, shot.delta2.to_degrees());
         assert!(e[1] < 1e-9, "{c:?}: contact point off sphere 2 by {:e}", shot.distance_residual);
         assert!(e[2] < 1e-9, "{c:?}: V {} vs ODE {}", b.volume, shot.volume);
-        assert!(e[3] < 1e-12, "{c:?}: F {} vs ODE start {}", b.force, shot.force);
+        assert!(e[3] < 1e-9, "{c:?}: F {} vs ODE end {}", b.force, shot.force_end);
         assert!(shot.invariant_drift < 1e-10 * b.force, "{c:?}: drift {:e}", shot.invariant_drift);
     }
     eprintln!(
@@ -271,7 +273,10 @@ fn zero_and_negative_suction_solve_or_fail_explicitly() {
                         }
                     }
                 }
-                Err(e) => assert!(!e.to_string().is_empty()),
+                // Valid input: only a solver failure may be reported, and it says which.
+                Err(e) => {
+                    assert!(!matches!(e, SolveError::Input(_)), "r {r} theta {theta} H {h}: {e}")
+                }
             }
         }
     }
@@ -290,7 +295,7 @@ fn far_outside_the_domain_it_answers_or_says_why() {
                 let fold = match rupture(&spec, &SolveOptions::default()) {
                     Ok(f) => f,
                     Err(e) => {
-                        assert!(!e.to_string().is_empty());
+                        assert!(!matches!(e, SolveError::Input(_)), "r {r} th {theta} H {h}: {e}");
                         failed += 1;
                         continue;
                     }
@@ -311,7 +316,10 @@ fn far_outside_the_domain_it_answers_or_says_why() {
                         }
                         Ok(Outcome::NoBridge(_)) => assert!(frac > 1.0),
                         Err(e) => {
-                            assert!(!e.to_string().is_empty());
+                            assert!(
+                                !matches!(e, SolveError::Input(_)),
+                                "r {r} th {theta} H {h}: {e}"
+                            );
                             failed += 1;
                         }
                     }
@@ -321,6 +329,8 @@ fn far_outside_the_domain_it_answers_or_says_why() {
     }
     eprintln!("outside the domain: {ok} solved, {failed} explicit failures");
     assert!(ok > 200);
+    // Far outside the accuracy domain, but most cases must still be answered.
+    assert!(failed * 4 < ok, "{failed} failures against {ok} answers");
 }
 
 #[test]

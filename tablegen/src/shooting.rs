@@ -23,6 +23,9 @@ pub struct Shot {
     pub invariant_drift: f64,
     /// Axial force at the start.
     pub force: f64,
+    /// Axial force from the state where the integrated profile met sphere 2 (its end point
+    /// and tangent angle there): an independent check of a solver's force, unlike `force`.
+    pub force_end: f64,
     /// Arc length travelled.
     pub length: f64,
     /// Steps taken.
@@ -99,6 +102,7 @@ pub fn shoot(spec: &BridgeSpec, gap: f64, delta1: f64, ds: f64, max_len: f64) ->
                 volume: vol,
                 invariant_drift: drift,
                 force: f0,
+                force_end: inv(&end),
                 length: len,
                 steps,
             });
