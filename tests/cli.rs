@@ -56,7 +56,7 @@ fn invalid_input_exits_2_and_names_the_field() {
         (["--r", "nan", "--gap", "0", "--theta", "0", "--h", "1"], "r"),
         (["--r", "0.5", "--gap", "-0.1", "--theta", "0", "--h", "1"], "gap"),
         (["--r", "0.5", "--gap", "0", "--theta", "90", "--h", "1"], "theta"),
-        (["--r", "0.5", "--gap", "0", "--theta", "0", "--h", "inf"], "h"),
+        (["--r", "0.5", "--gap", "0", "--theta", "0", "--h", "inf"], "H (reduced suction)"),
     ] {
         let mut a = vec!["solve"];
         a.extend(args);

@@ -268,6 +268,33 @@ fn c_program_against_the_shared_library() {
 }
 
 #[test]
+fn c_program_built_with_pkg_config_after_install() {
+    // scripts/install-capi into a fresh prefix, then the same C program compiled with nothing
+    // but `pkg-config --cflags --libs capbridge`, run against the installed table.
+    let prefix = tmp().join("prefix");
+    let _ = std::fs::remove_dir_all(&prefix);
+    run(Command::new(root().join("scripts/install-capi")).arg(&prefix));
+    let pc = prefix.join("lib/pkgconfig");
+    let flags = run(Command::new("pkg-config").env("PKG_CONFIG_PATH", &pc).args([
+        "--cflags",
+        "--libs",
+        "capbridge",
+    ]));
+    let flags: Vec<String> = flags.split_whitespace().map(String::from).collect();
+    assert!(flags.contains(&format!("-I{}", prefix.join("include").display())), "{flags:?}");
+    let exe = compile("cc", "-std=c11", "test_capbridge.c", "test_pkg_config", &flags);
+    let installed = prefix.join("share/capbridge/default.h5");
+    assert_eq!(std::fs::read(&installed).unwrap(), std::fs::read(table_path()).unwrap());
+    let mut cmd = Command::new(exe);
+    cmd.env("LD_LIBRARY_PATH", prefix.join("lib"));
+    cmd.arg(&installed).arg(tmp().join("no-such-table.h5"));
+    for c in CASES {
+        cmd.args(c.map(|x| format!("{x:e}")));
+    }
+    check_c_output(&run(&mut cmd));
+}
+
+#[test]
 fn c_program_against_the_static_library() {
     let exe = compile("cc", "-std=c11", "test_capbridge.c", "test_static", &static_link());
     check_c_output(&run(c_args(&mut Command::new(exe))));

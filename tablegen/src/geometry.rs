@@ -28,7 +28,9 @@ pub struct InputError {
 impl fmt::Display for InputError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let v = num(self.value);
-        write!(f, "invalid {} = {v}: must be {}", self.field, self.allowed)
+        // `h` is `--h` on the command lines and `suction` (documented as H) in the C ABI.
+        let name = if self.field == "h" { "H (reduced suction)" } else { self.field };
+        write!(f, "invalid {name} = {v}: must be {}", self.allowed)
     }
 }
 

@@ -547,7 +547,7 @@ impl VolumeTable {
                 ])
             })
             .collect();
-        super::error_stats(["h", "force", "delta1", "contact_radius2", "rupture_gap"], &errs)
+        super::error_stats(["suction", "force", "delta1", "contact_radius2", "rupture_gap"], &errs)
     }
 }
 
@@ -824,7 +824,7 @@ impl VolumeTable {
         // The stored error check: all of it or none of it, and no attribute this schema does
         // not write (a damaged name must not pass as a missing statistic).
         const QS: [&str; 6] =
-            ["h", "force", "delta1", "contact_radius2", "rupture_gap", "failures"];
+            ["suction", "force", "delta1", "contact_radius2", "rupture_gap", "failures"];
         let mut expected: Vec<String> = [
             "schema",
             "schema_version",
