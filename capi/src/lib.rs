@@ -18,6 +18,7 @@ use std::ffi::{c_char, c_int, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
 use tablegen::table::{Table, TableBridge, TableError, TableOutcome, VolumeOutcome};
+use tablegen::units::{OrderedPair, Scale};
 
 /// The call succeeded (its answer is in `status`).
 pub const CB_OK: c_int = 0;
@@ -160,13 +161,16 @@ impl cb_bridge {
 
     /// In SI units for the larger radius `r2` (m) and surface tension `sigma` (N/m).
     fn si(&self, r2: f64, sigma: f64) -> cb_bridge_si {
+        // The SI entry points have checked r2 and sigma; a failure here is a bug, reported as
+        // non-finite results by `finite_si`, never a panic.
+        let scale = Scale::new(r2, sigma).unwrap_or(Scale::UNIT);
         cb_bridge_si {
-            volume_m3: self.volume * r2.powi(3),
-            force_n: self.force * 2.0 * std::f64::consts::PI * sigma * r2,
+            volume_m3: scale.volume_m3(self.volume),
+            force_n: scale.force_n(self.force),
             delta1_deg: self.delta1,
             delta2_deg: self.delta2,
-            rupture_gap_m: self.rupture_gap * r2,
-            suction_pa: self.suction * sigma / r2,
+            rupture_gap_m: scale.metres(self.rupture_gap),
+            suction_pa: scale.suction_pa(self.suction),
             status: self.status,
         }
     }
@@ -294,7 +298,8 @@ fn si_pair(r1: f64, r2: f64, gap: f64, sigma: f64) -> Result<(f64, f64), Failure
             format!("invalid gap_m = {gap}: must be finite and >= 0"),
         ));
     }
-    Ok((r1.min(r2) / r1.max(r2), r1.max(r2)))
+    let pair = OrderedPair::of(r1, r2);
+    Ok((pair.r, pair.r2))
 }
 
 /// A dimensionless argument computed from SI ones, refused when not finite (naming them).
@@ -516,8 +521,10 @@ pub unsafe extern "C" fn cb_bridge_si_at_suction(
                  {sigma_n_per_m:e}, suction_pa = {suction_pa:e}"
             )
         };
-        let h = si_scaled(suction_pa * r2 / sigma_n_per_m, || format!("suction ({})", args()))?;
-        let gap = si_scaled(gap_m / r2, || format!("gap ({})", args()))?;
+        let scale =
+            Scale::new(r2, sigma_n_per_m).map_err(|e| fail(CB_ERR_INVALID, e.to_string()))?;
+        let h = si_scaled(scale.h(suction_pa), || format!("suction ({})", args()))?;
+        let gap = si_scaled(scale.length_star(gap_m), || format!("gap ({})", args()))?;
         let b = answer(table_ref(table)?.query(r, gap, theta_deg, h), h)?;
         *out = finite_si(b.si(r2, sigma_n_per_m), args)?;
         Ok(())
@@ -546,8 +553,10 @@ pub unsafe extern "C" fn cb_bridge_si_at_volume(
         let (r, r2) = si_pair(r1_m, r2_m, gap_m, sigma_n_per_m)?;
         let t = table_ref(table)?;
         let args = || format!("r1_m = {r1_m:e}, r2_m = {r2_m:e}, volume_m3 = {volume_m3:e}");
-        let v = si_scaled(volume_m3 / r2.powi(3), || format!("volume ({})", args()))?;
-        let gap = si_scaled(gap_m / r2, || format!("gap ({})", args()))?;
+        let scale =
+            Scale::new(r2, sigma_n_per_m).map_err(|e| fail(CB_ERR_INVALID, e.to_string()))?;
+        let v = si_scaled(scale.volume_star(volume_m3), || format!("volume ({})", args()))?;
+        let gap = si_scaled(scale.length_star(gap_m), || format!("gap ({})", args()))?;
         let b = volume_answer(t.bridge_at_volume(r, gap, theta_deg, v))?;
         *out = finite_si(b.si(r2, sigma_n_per_m), args)?;
         Ok(())

@@ -33,7 +33,7 @@
 //! are printed on stderr; with `CAPBRIDGE_PORTABLE` set, the portable kernels run instead of
 //! the AVX2 + FMA ones (chosen at run time where the CPU has them).
 
-use crate::retention::{Material, Point, Scene, WaterPath};
+use crate::scene::{mean_and_deviator, Material, PairGeom, Point, Scene, WaterPath};
 use tablegen::table::interp::{stencil, Stencil};
 use tablegen::table::{PairStencil, Table, TableOutcome};
 use tablegen::{BridgeSpec, Outcome, SolveOptions};
@@ -747,7 +747,7 @@ pub fn curve(
     // What the merged fraction needs of each pair, written in place (one allocation).
     let empty = Lite { n: 0, map: Map::Deep { a: 0.0, b: 0.0 }, lr: 0.0, d: [[0.0; KD]; 2] };
     let mut lites = if has_geometry { vec![empty; np] } else { Vec::new() };
-    let body = |pairs: &[crate::retention::PairGeom], lites: &mut [Lite]| -> Result<Sums, String> {
+    let body = |pairs: &[PairGeom], lites: &mut [Lite]| -> Result<Sums, String> {
         let mut s = Sums { vw: vec![0.0; ns], stress: vec![0.0; 6 * ns], ends: vec![0; ns + 1] };
         let mut coef = [0.0; STRIDE];
         let mut xs = vec![0.0; ns];
@@ -867,7 +867,7 @@ pub fn curve(
                 [s[3] / v, s[1] / v, s[5] / v],
                 [s[4] / v, s[5] / v, s[2] / v],
             ];
-            let (mean, dev) = crate::retention::mean_and_deviator(&st);
+            let (mean, dev) = mean_and_deviator(&st);
             (Some(st), Some(mean), Some(dev))
         } else {
             (None, None, None)

@@ -14,3 +14,4 @@
 pub mod fast;
 pub mod measured;
 pub mod retention;
+pub mod scene;

@@ -52,11 +52,13 @@
 mod contacts;
 mod error;
 mod formats;
+mod input;
 mod model;
 mod pairs;
 
 pub use contacts::{ContactList, ListedPair};
 pub use error::{quote, PackingError};
-pub use formats::{read_input_file, Format, Input, LengthUnit, LoadOptions, MAX_INPUT_BYTES};
+pub use formats::{read_input_file, Format, LengthUnit, LoadOptions, MAX_INPUT_BYTES};
+pub use input::Input;
 pub use model::{Domain, NoVolume, Packing, RadiusStats, Sphere};
 pub use pairs::{pairs, Pair, PairError};

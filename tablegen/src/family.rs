@@ -430,9 +430,7 @@ impl SuctionFamily {
     /// family (never a guessed rupture).
     pub fn new(pair: Pair, h: f64, eps: f64) -> Result<Self, crate::SolveError> {
         use crate::SolveError;
-        if !h.is_finite() {
-            return Err(InputError { field: "h", value: h, allowed: "finite" }.into());
-        }
+        crate::units::domain::h(h)?;
         let gap = |t: f64| pair.member(t.exp(), h, eps).map(|m| m.gap);
         // Scan ln(delta1) from thin bridges to the end of the family.
         let (t0, t1) = ((1e-7f64).ln(), (PI - 2.0 * pair.theta()).max(1e-3).ln());
@@ -495,9 +493,7 @@ impl SuctionFamily {
     /// A negative or non-finite gap; a failed root search.
     pub fn solve(&self, gap: f64) -> Result<Option<Member>, crate::SolveError> {
         use crate::SolveError;
-        if !(gap.is_finite() && gap >= 0.0) {
-            return Err(InputError { field: "gap", value: gap, allowed: "finite and >= 0" }.into());
-        }
+        crate::units::domain::gap(gap)?;
         if gap > self.fold.gap {
             return Ok(None);
         }

@@ -12,29 +12,8 @@
 //! cos(u + theta) + (H/2) cos u = cos theta + H/2 - 2F.
 
 use crate::profile::Profile;
-use std::fmt;
 
-/// Why an input was refused.
-#[derive(Clone, Debug, PartialEq)]
-pub struct InputError {
-    /// The offending field (`r`, `gap`, `theta`, `h` (the reduced suction H), ...).
-    pub field: &'static str,
-    /// The value given.
-    pub value: f64,
-    /// What is allowed.
-    pub allowed: &'static str,
-}
-
-impl fmt::Display for InputError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let v = num(self.value);
-        // `h` is `--h` on the command lines and `suction` (documented as H) in the C ABI.
-        let name = if self.field == "h" { "H (reduced suction)" } else { self.field };
-        write!(f, "invalid {name} = {v}: must be {}", self.allowed)
-    }
-}
-
-impl std::error::Error for InputError {}
+pub use crate::units::{num, InputError};
 
 /// Two spheres, a contact angle and a suction: everything but the gap.
 ///
@@ -64,19 +43,9 @@ impl BridgeSpec {
     /// assert!(tablegen::BridgeSpec::new(1.5, 20.0, 100.0).is_err());
     /// ```
     pub fn new(r: f64, theta_deg: f64, h: f64) -> Result<Self, InputError> {
-        if !(r > 0.0 && r <= 1.0) {
-            return Err(InputError { field: "r", value: r, allowed: "in (0, 1]" });
-        }
-        if !(theta_deg >= 0.0 && theta_deg < 90.0) {
-            return Err(InputError {
-                field: "theta",
-                value: theta_deg,
-                allowed: "in [0, 90) degrees",
-            });
-        }
-        if !h.is_finite() {
-            return Err(InputError { field: "h", value: h, allowed: "finite" });
-        }
+        crate::units::domain::r(r)?;
+        crate::units::domain::theta_deg(theta_deg)?;
+        crate::units::domain::h(h)?;
         let theta = theta_deg.to_radians();
         let c_theta = theta.cos() + 0.5 * h;
         let amp = c_theta.hypot(theta.sin());
@@ -236,16 +205,5 @@ impl Contact {
     pub fn caps_volume(&self, r: f64) -> f64 {
         let cap = |h: f64, rad: f64| std::f64::consts::PI * h * h * (3.0 * rad - h) / 3.0;
         cap(self.cap1, r) + cap(self.cap2, 1.0)
-    }
-}
-
-/// A number for a message: plain when it reads well (0.0728, 1500), in exponent form when it is
-/// very large or very small (1e300, not 301 digits), as Rust prints NaN and inf otherwise.
-pub fn num(x: f64) -> String {
-    let a = x.abs();
-    if x.is_finite() && x != 0.0 && !(1e-4..1e6).contains(&a) {
-        format!("{x:e}")
-    } else {
-        format!("{x}")
     }
 }

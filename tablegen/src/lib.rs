@@ -35,14 +35,15 @@ pub mod roots;
 pub mod rupture;
 pub mod sample;
 pub mod shooting;
+pub mod suction;
 pub mod table;
+pub mod units;
 pub mod volume;
 
 // Memory estimates made before allocating (its own group, after the solver modules).
 pub mod limits;
 
-pub use bridge::{
-    solve, Branch, Bridge, Diagnostics, Guess, Outcome, SolveError, SolveOptions, Suction,
-};
+pub use bridge::{Branch, Bridge, Diagnostics, Guess, Outcome, SolveError, SolveOptions};
 pub use geometry::{BridgeSpec, InputError};
 pub use rupture::rupture;
+pub use suction::{solve, Suction};

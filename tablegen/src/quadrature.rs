@@ -46,11 +46,27 @@ struct Rule {
 
 fn rules() -> &'static [Rule] {
     static RULES: OnceLock<Vec<Rule>> = OnceLock::new();
-    RULES.get_or_init(|| SIZES.iter().map(|&n| gauss_legendre(n)).collect())
+    RULES.get_or_init(|| {
+        SIZES
+            .iter()
+            .map(|&n| {
+                let (nodes, weights) = gauss_legendre(n);
+                Rule { nodes, weights }
+            })
+            .collect()
+    })
 }
 
-/// Nodes and weights of the n-point Gauss–Legendre rule on [-1, 1], by Newton on P_n.
-fn gauss_legendre(n: usize) -> Rule {
+/// Nodes (ascending) and weights of the n-point Gauss–Legendre rule on [-1, 1], by Newton on
+/// P_n: the one rule of the workspace (the solver's panels and the polynomial method's volume).
+///
+/// ```
+/// let (x, w) = tablegen::quadrature::gauss_legendre(5);
+/// // Exact for x^8 (degree <= 2n - 1): the integral over [-1, 1] is 2/9.
+/// let q: f64 = x.iter().zip(&w).map(|(x, w)| w * x.powi(8)).sum();
+/// assert!((q - 2.0 / 9.0).abs() < 1e-15);
+/// ```
+pub fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
     let mut nodes = vec![0.0; n];
     let mut weights = vec![0.0; n];
     for i in 0..n.div_ceil(2) {
@@ -76,7 +92,7 @@ fn gauss_legendre(n: usize) -> Rule {
         weights[i] = w;
         weights[n - 1 - i] = w;
     }
-    Rule { nodes, weights }
+    (nodes, weights)
 }
 
 /// How a quadrature went: the panels, nodes and the a-priori relative error bound.

@@ -864,9 +864,7 @@ impl VolumeFamily {
         gap: f64,
         branch: VolumeBranch,
     ) -> Result<VolumeOutcome, SolveError> {
-        if !(gap.is_finite() && gap >= 0.0) {
-            return Err(InputError { field: "gap", value: gap, allowed: "finite and >= 0" }.into());
-        }
+        crate::units::domain::gap(gap)?;
         let d_rupt = self.rupture_gap();
         if gap > d_rupt || branch == VolumeBranch::Fold {
             let b = self.rupture();

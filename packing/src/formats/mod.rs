@@ -7,7 +7,6 @@ mod yade;
 
 use std::path::Path;
 
-use crate::contacts::ContactList;
 use crate::error::{lines, PackingError, Src};
 use crate::model::{build, Domain, Packing, Sphere};
 
@@ -23,7 +22,7 @@ pub enum Format {
     /// (any case, any order, other columns ignored), separated by commas, semicolons (then a
     /// decimal comma is accepted) or whitespace. ParaView's `Points:0..2` name x, y, z too.
     Csv,
-    /// An explicit contact list, lines `i j R1 R2 gap` (see [`ContactList`]).
+    /// An explicit contact list, lines `i j R1 R2 gap` (see [`ContactList`](crate::ContactList)).
     ContactList,
 }
 
@@ -121,39 +120,6 @@ pub struct LoadOptions {
     pub grains_volume: Option<f64>,
     /// Contact lists: the number of grains, when the header has no `# grains:` line.
     pub grains: Option<usize>,
-}
-
-/// What an input file holds: grains, or a list of contacts between grains.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Input {
-    /// A packing of spheres.
-    Packing(Packing),
-    /// An explicit contact list.
-    Contacts(ContactList),
-}
-
-impl Input {
-    /// Reads and parses a file of any format ([`Input::parse`]).
-    ///
-    /// # Errors
-    ///
-    /// As [`Input::parse`], and when the file cannot be read (as UTF-8 text).
-    pub fn load(path: impl AsRef<Path>, options: &LoadOptions) -> Result<Input, PackingError> {
-        let path = path.as_ref();
-        Input::parse(path, &read(path)?, options)
-    }
-
-    /// Parses a packing or a contact list, whichever the format (given or detected) says.
-    ///
-    /// # Errors
-    ///
-    /// As [`Packing::parse`] and [`ContactList::parse`].
-    pub fn parse(path: &Path, text: &str, options: &LoadOptions) -> Result<Input, PackingError> {
-        match format(Src { path }, text, options)? {
-            Format::ContactList => ContactList::parse(path, text, options).map(Input::Contacts),
-            _ => Packing::parse(path, text, options).map(Input::Packing),
-        }
-    }
 }
 
 impl Packing {

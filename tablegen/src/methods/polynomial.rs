@@ -655,33 +655,6 @@ fn project(prob: &Problem, u: &mut [f64], diag: &[f64]) -> bool {
     last <= 1e-11
 }
 
-/// Gauss–Legendre nodes and weights on [-1, 1] (Newton on the Legendre recurrence).
-fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
-    let mut x = vec![0.0; n];
-    let mut w = vec![0.0; n];
-    for i in 0..n {
-        let mut z = (PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
-        let mut dp = 1.0;
-        for _ in 0..100 {
-            let (mut p0, mut p1) = (1.0, z);
-            for k in 2..=n {
-                let p2 = ((2 * k - 1) as f64 * z * p1 - (k - 1) as f64 * p0) / k as f64;
-                p0 = p1;
-                p1 = p2;
-            }
-            dp = n as f64 * (z * p1 - p0) / (z * z - 1.0);
-            let dz = p1 / dp;
-            z -= dz;
-            if dz.abs() < 1e-16 {
-                break;
-            }
-        }
-        x[i] = z;
-        w[i] = 2.0 / ((1.0 - z * z) * dp * dp);
-    }
-    (x, w)
-}
-
 /// Power-series coefficients of T_2k(tau), k = 0..nc-1, in powers tau^(2j).
 fn chebyshev_even_monomials(nc: usize) -> Vec<Vec<f64>> {
     let kmax = 2 * (nc - 1);
@@ -1009,7 +982,7 @@ fn finish(
         )));
     }
     // Volume (Eq. 1): Gauss–Legendre exact for y^2 (degree 4n), minus the caps.
-    let (gx, gw) = gauss_legendre(2 * nc);
+    let (gx, gw) = crate::quadrature::gauss_legendre(2 * nc);
     let (mid, half) = (0.5 * (xa + xb), 0.5 * (xb - xa));
     let mut bas = vec![[0.0; 4]; nc];
     let mut vp = 0.0;

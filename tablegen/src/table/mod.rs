@@ -606,39 +606,12 @@ impl Table {
     /// assert!(table.query(0.7, 0.001, 30.0, 30.0).is_err()); // another contact angle
     /// ```
     pub fn query(&self, r: f64, gap: f64, theta: f64, h: f64) -> Result<TableOutcome, TableError> {
-        for (field, v) in [("r", r), ("gap", gap), ("theta", theta), ("h", h)] {
-            if !v.is_finite() {
-                return Err(TableError::Input(InputError { field, value: v, allowed: "finite" }));
-            }
-        }
-        if !(r > 0.0 && r <= 1.0) {
-            return Err(TableError::Input(InputError {
-                field: "r",
-                value: r,
-                allowed: "in (0, 1]",
-            }));
-        }
-        if !(0.0..90.0).contains(&theta) {
-            return Err(TableError::Input(InputError {
-                field: "theta",
-                value: theta,
-                allowed: "in [0, 90) degrees",
-            }));
-        }
-        if !(0.0..90.0).contains(&theta) {
-            return Err(TableError::Input(InputError {
-                field: "theta",
-                value: theta,
-                allowed: "in [0, 90) degrees",
-            }));
-        }
-        if gap < 0.0 {
-            return Err(TableError::Input(InputError {
-                field: "gap",
-                value: gap,
-                allowed: ">= 0",
-            }));
-        }
+        use crate::units::domain;
+        domain::r(r)
+            .and(domain::gap(gap))
+            .and(domain::theta_deg(theta))
+            .and(domain::h(h))
+            .map_err(TableError::Input)?;
         let p = self.prepare(r, theta)?;
         self.query_prepared(&p, gap, h)
     }
@@ -978,7 +951,8 @@ pub fn bridge_reach(
     r1: f64,
     r2: f64,
 ) -> f64 {
-    let (lo, hi) = if r1 <= r2 { (r1, r2) } else { (r2, r1) };
+    let pair = crate::units::OrderedPair::of(r1, r2);
+    let (lo, hi) = (pair.r1, pair.r2);
     let h = s_min * hi / sigma;
     let d = table
         .and_then(|t| t.rupture_gap(lo / hi, theta, h).ok())
