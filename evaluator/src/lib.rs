@@ -13,5 +13,5 @@
 
 pub mod fast;
 pub mod measured;
-pub mod plot;
 pub mod retention;
+pub mod scene;

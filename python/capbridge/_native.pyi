@@ -126,6 +126,9 @@ def retention_curve(
     cell_volume: Optional[float] = None,
     grains_volume: Optional[float] = None,
     grains: Optional[int] = None,
+    sample_volume: Optional[float] = None,
+    porosity: Optional[float] = None,
+    grains_box: bool = False,
 ) -> Dict[str, Any]:
     """The retention curve of a packing file or of centres/radii arrays, as ``evaluator curve``
     (suction default "1:1000:50kPa"): arrays per suction and scalars (see python/README.md)."""

@@ -14,7 +14,7 @@
 //! `PanicException`, and the code below returns errors instead of panicking.
 #![deny(missing_docs)]
 
-use evaluator::retention::{self, Material, Scene, Source, WaterPath};
+use evaluator::retention::{self, Material, SampleVolume, Scene, Source, WaterPath};
 use ndarray::{ArrayD, ArrayViewD, IxDyn};
 use numpy::{
     AllowTypeChange, IntoPyArray, PyArrayLikeDyn, PyReadonlyArrayDyn, PyUntypedArrayMethods,
@@ -212,6 +212,22 @@ fn answer_dict<'py>(
     Ok(d)
 }
 
+/// The library's message for invalid input, led by the Python argument it concerns when the
+/// library names the quantity otherwise (its "H (reduced suction)" is the argument `suction`).
+fn input_error(e: &tablegen::geometry::InputError) -> String {
+    let arg = match e.field {
+        f if f.starts_with('H') || f == "h" || f == "suction" => "suction",
+        f if f.starts_with("theta") => "theta",
+        f => f,
+    };
+    let m = e.to_string();
+    if m.starts_with(&format!("invalid {arg} ")) {
+        m
+    } else {
+        format!("{arg}: {m}")
+    }
+}
+
 /// Values that are all finite, or the error the C ABI gives for such an answer.
 fn finite<const K: usize>(v: [f64; K], st: i32) -> Result<([f64; K], i32), String> {
     if v.iter().all(|x| x.is_finite()) {
@@ -380,7 +396,7 @@ impl Table {
             Ok(TableOutcome::NoBridge { rupture_gap }) => {
                 finite([0.0, 0.0, 0.0, 0.0, rupture_gap], NO_BRIDGE)
             }
-            Err(TableError::Input(e)) => Err(e.to_string()),
+            Err(TableError::Input(e)) => Err(input_error(&e)),
             Err(_) => Ok(([f64::NAN; 5], OUT_OF_RANGE)),
         })?;
         answer_dict(py, &["volume", "force", "delta1", "delta2", "rupture_gap"], out)
@@ -408,7 +424,7 @@ impl Table {
                 finite([b.volume, b.force, b.delta1, b.delta2, b.rupture_gap, suction], BRIDGE)
             }
             Ok(VolumeOutcome::Ruptured { .. }) => Ok(([0.0, 0.0, 0.0, 0.0, nan, nan], NO_BRIDGE)),
-            Err(TableError::Input(e)) => Err(e.to_string()),
+            Err(TableError::Input(e)) => Err(input_error(&e)),
             Err(_) => Ok(([nan; 6], OUT_OF_RANGE)),
         })?;
         answer_dict(py, &["volume", "force", "delta1", "delta2", "rupture_gap", "suction"], out)
@@ -429,7 +445,7 @@ impl Table {
         let out = run(py, &b, |[r, th, h]| {
             // The input checks of a query at contact (the same as bridge_at_suction's).
             match t.query(r, 0.0, th, h) {
-                Err(TableError::Input(e)) => Err(e.to_string()),
+                Err(TableError::Input(e)) => Err(input_error(&e)),
                 Err(_) => Ok(([f64::NAN], OUT_OF_RANGE)),
                 Ok(_) => match t.rupture_gap(r, th, h) {
                     Ok(d) => finite([d], BRIDGE),
@@ -465,7 +481,7 @@ fn volume_kernel(
     } else {
         tablegen::family::Pair::spheres(r, theta)
     };
-    pair.map_err(|e| e.to_string())?;
+    pair.map_err(|e| input_error(&e))?;
     if !(volume > 0.0 && volume.is_finite()) {
         return Err(format!("invalid volume = {volume}: must be finite and > 0"));
     }
@@ -476,7 +492,7 @@ fn volume_kernel(
     let v1 = volume / (scale * scale * scale);
     let nan = f64::NAN;
     match t.query(r, theta, v1, gap / scale) {
-        Err(TableError::Input(e)) => Err(e.to_string()),
+        Err(TableError::Input(e)) => Err(input_error(&e)),
         Err(_) => Ok(([nan; 6], OUT_OF_RANGE)),
         Ok(VolumeTableOutcome::NoBridge { rupture_gap }) => {
             let d = finite([rupture_gap * scale], NO_BRIDGE)?.0[0];
@@ -803,11 +819,13 @@ fn geometry_arg(
 /// array of suctions in Pa, or the CLI's text ("1:1000:50kPa", "1000,2000"). `table`: a Table
 /// or a path (default $CAPBRIDGE_TABLE); `direct=True` uses the exact solver for every pair;
 /// `fallback_exact=True` solves pairs outside the table exactly. Returns a dict: arrays per
-/// suction (suction_pa, bridges, bridges_per_grain, water_volume_m3, saturation,
+/// suction (suction_pa, bridges, coordination_number, water_volume_m3, saturation,
 /// water_content_volumetric, water_content_gravimetric, exact_fallback_pairs,
 /// merged_fraction, capillary_stress_mean_pa, capillary_stress_deviator_pa,
 /// capillary_stress_tensor_pa (n, 3, 3); the last four None for a contact list) and scalars
-/// (grains, candidate_pairs, cell_volume_m3, porosity, source, method, notes). A contact list
+/// (grains, candidate_pairs, sample_volume_m3, sample_volume_source, porosity, source, method,
+/// notes): the keys of `evaluator curve --json`. A packing without a cell or box needs
+/// `sample_volume` (in `length_unit` cubed), `porosity` or `grains_box=True`. A contact list
 /// without a header needs `cell_volume`, `grains_volume` (in the file's unit cubed) and
 /// `grains`, as the CLI's --cell-volume, --grains-volume, --grains. Raises
 /// PackingError (file, line, field), TableFileError, CurveError (the pair the table cannot
@@ -817,7 +835,8 @@ fn geometry_arg(
     suction=None, theta=0.0, surface_tension=0.0728,
     grain_density=evaluator::retention::DEFAULT_GRAIN_DENSITY, path="drying",
     contact_tolerance=1e-9, table=None, direct=false, fallback_exact=false, format=None,
-    length_unit="m", cell_volume=None, grains_volume=None, grains=None))]
+    length_unit="m", cell_volume=None, grains_volume=None, grains=None, sample_volume=None,
+    porosity=None, grains_box=false))]
 #[allow(clippy::too_many_arguments)]
 fn retention_curve<'py>(
     py: Python<'py>,
@@ -840,13 +859,37 @@ fn retention_curve<'py>(
     cell_volume: Option<f64>,
     grains_volume: Option<f64>,
     grains: Option<usize>,
+    sample_volume: Option<f64>,
+    porosity: Option<f64>,
+    grains_box: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
+    // The sample's volume (as `evaluator curve`'s --sample-volume, --porosity, --grains-box).
+    let sample = match (sample_volume, porosity, grains_box) {
+        (Some(v), None, false) if v > 0.0 && v.is_finite() => {
+            SampleVolume::Given(v * unit_scale(length_unit).powi(3))
+        }
+        (Some(v), None, false) => {
+            return Err(PyValueError::new_err(format!(
+                "sample_volume = {v}: must be finite and > 0"
+            )))
+        }
+        (None, Some(n), false) if n > 0.0 && n < 1.0 => SampleVolume::Porosity(n),
+        (None, Some(n), false) => {
+            return Err(PyValueError::new_err(format!("porosity = {n}: must be in (0, 1)")))
+        }
+        (None, None, true) => SampleVolume::GrainsBox,
+        (None, None, false) => SampleVolume::FromFile,
+        _ => {
+            return Err(PyValueError::new_err(
+                "sample_volume, porosity, grains_box: give at most one",
+            ))
+        }
+    };
     // Suctions: the CLI's text form, or an array of Pa.
     let default = pyo3::types::PyString::new(py, "1:1000:50kPa").into_any();
     let suction = suction.filter(|s| !s.is_none()).unwrap_or(&default);
     let suctions: Vec<f64> = if let Ok(text) = suction.extract::<String>() {
-        tablegen::suction::parse(&text)
-            .map_err(|m| PyValueError::new_err(format!("suction: {m}")))?
+        clikit::suction::parse(&text).map_err(|m| PyValueError::new_err(format!("suction: {m}")))?
     } else {
         let a: PyArrayLikeDyn<'py, f64, AllowTypeChange> = suction.extract().map_err(|e| {
             PyValueError::new_err(format!(
@@ -936,7 +979,7 @@ fn retention_curve<'py>(
         let (scene, pnotes) = match input {
             packing::Input::Contacts(c) => (Scene::from_contacts(&c), vec![]),
             packing::Input::Packing(pk) => {
-                let sc = Scene::for_curve(&pk, &m, table.as_ref(), s_min, wpath)
+                let sc = Scene::for_curve(&pk, sample, &m, table.as_ref(), s_min, wpath)
                     .map_err(|e| Failure::Packing(format!("{name}: {e}")))?;
                 (sc, pk.notes().to_vec())
             }
@@ -976,7 +1019,7 @@ fn retention_curve<'py>(
         "bridges",
         pts.iter().map(|p| p.bridges as i64).collect::<Vec<_>>().into_pyarray(py),
     )?;
-    d.set_item("bridges_per_grain", col(&|p| p.bridges_per_grain))?;
+    d.set_item("coordination_number", col(&|p| p.coordination_number))?;
     d.set_item("water_volume_m3", col(&|p| p.water_volume))?;
     d.set_item("saturation", col(&|p| p.saturation))?;
     d.set_item("water_content_volumetric", col(&|p| p.water_content_volumetric))?;
@@ -1013,7 +1056,8 @@ fn retention_curve<'py>(
     }
     d.set_item("grains", scene.grains)?;
     d.set_item("candidate_pairs", scene.pairs.len())?;
-    d.set_item("cell_volume_m3", scene.cell_volume)?;
+    d.set_item("sample_volume_m3", scene.cell_volume)?;
+    d.set_item("sample_volume_source", scene.volume_source.name())?;
     d.set_item("porosity", 1.0 - scene.grains_volume / scene.cell_volume)?;
     d.set_item("source", source_name)?;
     d.set_item(
@@ -1126,7 +1170,7 @@ fn build_scene_table<'py>(
     }
     // (min, max) in Pa, or MIN:MAX as the CLI's --suction (parsed as the list MIN,MAX).
     let s: Vec<f64> = if let Ok(text) = suction.extract::<String>() {
-        tablegen::suction::parse(&text.replacen(':', ",", 1))
+        clikit::suction::parse(&text.replacen(':', ",", 1))
             .map_err(|m| PyValueError::new_err(format!("suction: {m}")))?
     } else {
         suction.extract::<Vec<f64>>().map_err(|_| {
@@ -1171,8 +1215,23 @@ fn build_scene_table<'py>(
             let packing::Input::Packing(p) = input else {
                 return Err(Failure::Packing(format!("{name}: a contact list: give a packing")));
             };
-            let needs = scene::scene_needs(&p, &name, theta, surface_tension, lo, hi)
-                .map_err(Failure::Packing)?;
+            // The pair search of `tablegen build --scene`: pairs within the exact rupture
+            // distance at the smallest suction.
+            let sigma = surface_tension;
+            let st = p.radius_stats();
+            let reach =
+                |a: f64, b: f64| tablegen::table::bridge_reach(None, theta, sigma, lo, a, b);
+            let max_reach =
+                tablegen::table::max_bridge_reach(None, theta, sigma, lo, st.min, st.max);
+            let pairs = packing::pairs(&p, reach, max_reach)
+                .map_err(|e| Failure::Packing(format!("{name}: {e}")))?;
+            let needs =
+                scene::SceneNeeds::of_pairs(pairs.iter().map(|q| (q.r1, q.r2)), sigma, lo, hi)
+                    .ok_or_else(|| {
+                        Failure::Packing(format!(
+                            "{name}: no pair of grains can hold a bridge at these suctions"
+                        ))
+                    })?;
             let t = scene::scene_table(&needs, theta, tolerance, provenance, &|_| {})
                 .map_err(Failure::Build)?;
             t.save(&path).map_err(|e| Failure::Build(e.to_string()))?;

@@ -47,7 +47,7 @@ def test_bridges_agree_with_the_exact_solver_within_the_stated_accuracy(table, t
                                                 "rupture_gap")}
     for i in range(n):
         e = run_json([tablegen, "solve", "--r", repr(float(r[i])), "--gap", repr(float(gap[i])), "--theta",
-                      repr(float(theta[i])), "--suction", repr(float(h[i])), "--json"])
+                      repr(float(theta[i])), "--h", repr(float(h[i])), "--json"])
         assert e["status"] == "ok"
         for q in ("volume", "force", "delta1", "delta2", "rupture_gap"):
             rel = abs(b[q][i] - e[q]) / abs(e[q])
@@ -62,7 +62,7 @@ def test_beyond_rupture_is_no_bridge_with_zeros_and_the_rupture_gap(table, table
     assert b["force"][1] == 0.0 and b["volume"][1] == 0.0
     assert b["rupture_gap"][1] == d
     e = run_json([tablegen, "solve", "--r", "0.5", "--gap", repr(float(d * 1.001)), "--theta",
-                  "30", "--suction", "10", "--json"])
+                  "30", "--h", "10", "--json"])
     assert e["status"] == "no_bridge"
     assert abs(e["rupture_gap"] - d) / d <= 2 * stated(table, "rupture_gap")
 
@@ -113,7 +113,8 @@ def test_invalid_input_raises_naming_the_argument_and_element(table):
     for kw, name, idx in cases:
         with pytest.raises(ValueError) as e:
             table.bridge_at_suction(**kw)
-        assert f"invalid {name} =" in str(e.value) and idx in str(e.value), str(e.value)
+        msg = str(e.value)
+        assert (msg.startswith(f"{name}: ") or f"invalid {name} =" in msg) and idx in msg, msg
     with pytest.raises(ValueError, match="gap: shape"):
         table.bridge_at_suction(np.ones(3) * 0.5, np.zeros(4), 0.0, 1.0)
     with pytest.raises(ValueError, match="^suction: cannot be read"):

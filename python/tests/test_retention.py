@@ -8,19 +8,12 @@ import capbridge
 from conftest import ROOT, run_json
 
 PACKINGS = ROOT / "tests" / "data" / "packings"
-FIELDS = {  # Python key: the CLI's JSON key
-    "suction_pa": "suction_pa",
-    "bridges": "bridges",
-    "bridges_per_grain": "bridges_per_grain",
-    "water_volume_m3": "water_volume",
-    "saturation": "saturation",
-    "water_content_volumetric": "water_content_volumetric",
-    "water_content_gravimetric": "water_content_gravimetric",
-    "merged_fraction": "merged_fraction",
-    "capillary_stress_mean_pa": "capillary_stress_mean",
-    "capillary_stress_deviator_pa": "capillary_stress_deviator",
-    "exact_fallback_pairs": "exact_fallback_pairs",
-}
+FIELDS = [  # the keys of `evaluator curve --json`'s points, the same in Python
+    "suction_pa", "bridges", "coordination_number", "water_volume_m3", "saturation",
+    "water_content_volumetric", "water_content_gravimetric", "merged_fraction",
+    "capillary_stress_mean_pa", "capillary_stress_deviator_pa", "exact_fallback_pairs",
+]
+TENSOR = ["xx", "xy", "xz", "yy", "yz", "zz"]
 
 
 def cli_curve(evaluator, packing, *args):
@@ -31,18 +24,24 @@ def cli_curve(evaluator, packing, *args):
 def assert_same_curve(py, cli):
     pts = cli["points"]
     assert len(py["suction_pa"]) == len(pts) > 0
-    for k, j in FIELDS.items():
-        want = [p[j] for p in pts]
+    for k in FIELDS:
+        want = [p[k] for p in pts]
         if want[0] is None:
             assert py[k] is None, k
         else:
             assert py[k].tolist() == want, k
-    if pts[0]["capillary_stress_tensor"] is not None:
-        assert py["capillary_stress_tensor_pa"].tolist() == [p["capillary_stress_tensor"]
-                                                              for p in pts]
+    if pts[0]["capillary_stress_xx_pa"] is not None:
+        for ij in TENSOR:
+            i, j = "xyz".index(ij[0]), "xyz".index(ij[1])
+            got = py["capillary_stress_tensor_pa"][:, i, j]
+            assert got.tolist() == [p[f"capillary_stress_{ij}_pa"] for p in pts], ij
+            np.testing.assert_array_equal(got, py["capillary_stress_tensor_pa"][:, j, i])
+    else:
+        assert py["capillary_stress_tensor_pa"] is None
     assert py["grains"] == cli["grains"]
     assert py["candidate_pairs"] == cli["candidate_pairs"]
-    assert py["cell_volume_m3"] == cli["cell_volume"]
+    assert py["sample_volume_m3"] == cli["sample_volume_m3"]
+    assert py["sample_volume_source"] == cli["sample_volume_source"]
     assert py["porosity"] == cli["porosity"]
 
 
@@ -153,7 +152,7 @@ def test_built_table_round_trips_and_meets_its_measured_accuracy(tmp_path, table
     assert 0 < fmax < 1e-2
     for i in range(3):
         e = run_json([tablegen, "solve", "--r", repr(float(r[i])), "--gap", repr(float(gap[i])),
-                      "--theta", "20", "--suction", repr(float(h[i])), "--json"])
+                      "--theta", "20", "--h", repr(float(h[i])), "--json"])
         assert abs(a["force"][i] - e["force"]) / e["force"] <= 2 * fmax
     # Outside its grid: status 2.
     assert t.bridge_at_suction(0.3, 0.0, 20.0, 50.0)["status"] == 2
@@ -195,3 +194,18 @@ def test_scene_table_is_tablegens_and_serves_the_curve(tmp_path, tablegen, table
     with pytest.raises(capbridge.PackingError, match="gsd-a-4000.contacts"):
         capbridge.build_scene_table(tmp_path / "x.h5", PACKINGS / "gsd-a-4000.contacts",
                                     theta=20.0, suction=(5e3, 5e4))
+
+
+@pytest.mark.parametrize("py_kw,cli_args", [
+    (dict(porosity=0.42), ["--porosity", "0.42"]),
+    (dict(grains_box=True), ["--grains-box"]),
+    (dict(sample_volume=2e-7), ["--sample-volume", "2e-7"]),
+])
+def test_sample_volume_options_are_the_clis(evaluator, table, py_kw, cli_args):
+    p = PACKINGS / "yade-uniform-0.3-0.4mm-3000.spheres"
+    py = capbridge.retention_curve(p, suction=[3e3, 3e4], table=table, **py_kw)
+    cli = cli_curve(evaluator, p, "--suction", "3000,30000", *cli_args)
+    assert_same_curve(py, cli)
+    assert py["sample_volume_source"] != "periodic cell"
+    with pytest.raises(ValueError, match="at most one"):
+        capbridge.retention_curve(p, table=table, porosity=0.4, grains_box=True)

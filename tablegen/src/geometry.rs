@@ -12,27 +12,8 @@
 //! cos(u + theta) + (H/2) cos u = cos theta + H/2 - 2F.
 
 use crate::profile::Profile;
-use std::fmt;
 
-/// Why an input was refused.
-#[derive(Clone, Debug, PartialEq)]
-pub struct InputError {
-    /// The offending field (`r`, `gap`, `theta`, `suction`, ...).
-    pub field: &'static str,
-    /// The value given.
-    pub value: f64,
-    /// What is allowed.
-    pub allowed: &'static str,
-}
-
-impl fmt::Display for InputError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let v = crate::report::num(self.value);
-        write!(f, "invalid {} = {v}: must be {}", self.field, self.allowed)
-    }
-}
-
-impl std::error::Error for InputError {}
+pub use crate::units::{num, InputError};
 
 /// Two spheres, a contact angle and a suction: everything but the gap.
 ///
@@ -62,19 +43,9 @@ impl BridgeSpec {
     /// assert!(tablegen::BridgeSpec::new(1.5, 20.0, 100.0).is_err());
     /// ```
     pub fn new(r: f64, theta_deg: f64, h: f64) -> Result<Self, InputError> {
-        if !(r > 0.0 && r <= 1.0) {
-            return Err(InputError { field: "r", value: r, allowed: "in (0, 1]" });
-        }
-        if !(theta_deg >= 0.0 && theta_deg < 90.0) {
-            return Err(InputError {
-                field: "theta",
-                value: theta_deg,
-                allowed: "in [0, 90) degrees",
-            });
-        }
-        if !h.is_finite() {
-            return Err(InputError { field: "suction", value: h, allowed: "finite" });
-        }
+        crate::units::domain::r(r)?;
+        crate::units::domain::theta_deg(theta_deg)?;
+        crate::units::domain::h(h)?;
         let theta = theta_deg.to_radians();
         let c_theta = theta.cos() + 0.5 * h;
         let amp = c_theta.hypot(theta.sin());

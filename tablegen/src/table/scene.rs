@@ -1,7 +1,8 @@
 //! Tables for one scene: the radius ratios and reduced suctions a packing's candidate pairs
 //! need at one contact angle over a suction range, and the smallest grid of the family (nodes
 //! scaled together) whose measured error in V* and F* at held-out points is within a tolerance.
-//! One definition for `tablegen build --scene` and the Python package's `build_scene_table`.
+//! One definition for `tablegen build --scene` and the Python package's `build_scene_table`
+//! (the pair search itself, on a packing, is theirs: this crate does not read packings).
 
 use super::{build, Provenance, Table, TableSpec};
 
@@ -16,37 +17,33 @@ pub struct SceneNeeds {
     pub pairs: usize,
 }
 
-/// The ranges a table for packing `p` (called `name` in messages) needs at contact angle
-/// `theta` (degrees), surface tension `sigma` (N/m) and suctions `s_lo..=s_hi` (Pa): the pairs
-/// within the exact rupture distance at `s_lo` (the largest), their smallest radius ratio and
-/// their H range.
-///
-/// # Errors
-/// The pair search fails, or no pair can hold a bridge at these suctions.
-pub fn scene_needs(
-    p: &packing::Packing,
-    name: &str,
-    theta: f64,
-    sigma: f64,
-    s_lo: f64,
-    s_hi: f64,
-) -> Result<SceneNeeds, String> {
-    let st = p.radius_stats();
-    let rupt = |r1: f64, r2: f64| super::bridge_reach(None, theta, sigma, s_lo, r1, r2);
-    let max_reach = super::max_bridge_reach(None, theta, sigma, s_lo, st.min, st.max);
-    let pairs = packing::pairs(p, rupt, max_reach).map_err(|e| format!("{name}: {e}"))?;
-    if pairs.is_empty() {
-        return Err(format!("{name}: no pair of grains can hold a bridge at these suctions"));
+impl SceneNeeds {
+    /// The needs of the candidate pairs with radii `pairs` (R1, R2 in m, either order; the
+    /// pairs within the rupture distance at `s_lo`, found by the caller's pair search with
+    /// [`super::bridge_reach`]) at surface tension `sigma` (N/m) and suctions `s_lo..=s_hi`
+    /// (Pa): their smallest radius ratio and their H range. `None` without pairs.
+    pub fn of_pairs(
+        pairs: impl IntoIterator<Item = (f64, f64)>,
+        sigma: f64,
+        s_lo: f64,
+        s_hi: f64,
+    ) -> Option<SceneNeeds> {
+        let mut r_min = 1.0f64;
+        let (mut r2_min, mut r2_max) = (f64::INFINITY, 0.0f64);
+        let mut n = 0;
+        for (a, b) in pairs {
+            let (lo, hi) = if a <= b { (a, b) } else { (b, a) };
+            r_min = r_min.min(lo / hi);
+            r2_min = r2_min.min(hi);
+            r2_max = r2_max.max(hi);
+            n += 1;
+        }
+        (n > 0).then(|| SceneNeeds {
+            r_min,
+            h: (s_lo * r2_min / sigma, s_hi * r2_max / sigma),
+            pairs: n,
+        })
     }
-    let mut r_min = 1.0f64;
-    let (mut r2_min, mut r2_max) = (f64::INFINITY, 0.0f64);
-    for q in &pairs {
-        let (lo, hi) = if q.r1 <= q.r2 { (q.r1, q.r2) } else { (q.r2, q.r1) };
-        r_min = r_min.min(lo / hi);
-        r2_min = r2_min.min(hi);
-        r2_max = r2_max.max(hi);
-    }
-    Ok(SceneNeeds { r_min, h: (s_lo * r2_min / sigma, s_hi * r2_max / sigma), pairs: pairs.len() })
 }
 
 /// The smallest grid of the family (nodes scaled together) whose measured error in V* and F*

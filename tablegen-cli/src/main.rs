@@ -1,28 +1,28 @@
-//! `tablegen`: solve pendular liquid bridges exactly (and, in later versions, build tables).
+//! `tablegen`: solve pendular liquid bridges exactly, compare the methods, and build, check and
+//! merge the HDF5 bridge tables. A thin layer: arguments are parsed here, the work is done by the
+//! `tablegen` library, and every error leaves through one exit code rule.
 //!
 //! Exit codes: 0 for ok and no_bridge, 1 when the solver failed, 2 for invalid input.
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
-// Every print to standard output goes through charts::output::print: `| head` ends the
+// Every print to standard output goes through outfile::print: `| head` ends the
 // process quietly (141), a full disk with a message (1), never a panic. These shadow std's macros
 // in this file and in the modules declared below.
 macro_rules! print {
-    ($($t:tt)*) => { charts::output::print(&format!($($t)*)) };
+    ($($t:tt)*) => { outfile::print(&format!($($t)*)) };
 }
 macro_rules! println {
-    () => { charts::output::print("\n") };
-    ($($t:tt)*) => { charts::output::print(&format!("{}\n", format_args!($($t)*))) };
+    () => { outfile::print("\n") };
+    ($($t:tt)*) => { outfile::print(&format!("{}\n", format_args!($($t)*))) };
 }
 
-#[path = "cli/build.rs"]
 mod build;
-#[path = "cli/compare.rs"]
 mod compare;
+use clikit::report::outcome_json;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use tablegen::methods::{Method, MethodError, MethodOutcome};
-use tablegen::report::outcome_json;
 use tablegen::table::build::Shard;
 use tablegen::table::{GridAxis, TableSpec};
 use tablegen::{rupture, solve, Bridge, BridgeSpec, Outcome, SolveError, SolveOptions};
@@ -63,7 +63,7 @@ enum Cmd {
     /// the seed's Fig. 3 and the constant-volume rupture comparison.
     Compare {
         /// Output directory.
-        #[arg(long, default_value = "docs/methods")]
+        #[arg(long = "out-dir", default_value = "docs/methods")]
         out: PathBuf,
         /// Number of seeded bridges.
         #[arg(long, default_value_t = 400)]
@@ -111,7 +111,7 @@ enum Cmd {
     /// the exact constant-volume solver over (r, theta, V*): CSV, SVG and a Markdown summary.
     AuditVolume {
         /// Output directory.
-        #[arg(long, default_value = "docs/methods")]
+        #[arg(long = "out-dir", default_value = "docs/methods")]
         out: PathBuf,
     },
     /// The rupture gap D*_rupt at a suction (the fold), and the bridge there.
@@ -276,9 +276,9 @@ struct PairArgs {
     /// Contact angle theta in degrees, [0, 90).
     #[arg(long, default_value_t = 0.0)]
     theta: f64,
-    /// Reduced suction H = s R2 / sigma.
-    #[arg(long, allow_negative_numbers = true)]
-    suction: f64,
+    /// Reduced suction H = s R2 / sigma (dimensionless; `--suction` is always in Pa).
+    #[arg(long = "h", short = 'H', allow_negative_numbers = true)]
+    h: f64,
 }
 
 #[derive(Args, Clone, Copy)]
@@ -319,7 +319,7 @@ fn emit_volume(
     res: Option<&Result<tablegen::volume::VolumeOutcome, SolveError>>,
     json: bool,
 ) -> ExitCode {
-    let v = tablegen::report::volume_json(inputs, fam, res);
+    let v = clikit::report::volume_json(inputs, fam, res);
     if json {
         println!("{v}");
     } else {
@@ -327,7 +327,7 @@ fn emit_volume(
             "status",
             "gap",
             "volume",
-            "suction",
+            "h",
             "force",
             "delta1",
             "delta2",
@@ -364,7 +364,7 @@ fn emit_volume(
 
 impl PairArgs {
     fn spec(&self) -> Result<BridgeSpec, SolveError> {
-        Ok(BridgeSpec::new(self.r, self.theta, self.suction)?)
+        Ok(BridgeSpec::new(self.r, self.theta, self.h)?)
     }
 }
 
@@ -381,8 +381,7 @@ fn main() -> ExitCode {
     match cli.cmd {
         Cmd::Solve { pair, gap, json, method: MethodArg::Exact, .. } => {
             let res = pair.spec().and_then(|s| solve(&s, gap, &SolveOptions::default()));
-            let inputs =
-                [("r", pair.r), ("gap", gap), ("theta", pair.theta), ("suction", pair.suction)];
+            let inputs = [("r", pair.r), ("gap", gap), ("theta", pair.theta), ("h", pair.h)];
             emit(&inputs, &res, json)
         }
         Cmd::Solve { pair, gap, json, method, degree } => {
@@ -392,11 +391,10 @@ fn main() -> ExitCode {
                 MethodArg::Polynomial => Method::Polynomial(degree),
                 MethodArg::Exact => Method::Exact,
             };
-            let res = BridgeSpec::new(pair.r, pair.theta, pair.suction)
+            let res = BridgeSpec::new(pair.r, pair.theta, pair.h)
                 .map_err(MethodError::Input)
                 .and_then(|s| m.solve(&s, gap));
-            let inputs =
-                [("r", pair.r), ("gap", gap), ("theta", pair.theta), ("suction", pair.suction)];
+            let inputs = [("r", pair.r), ("gap", gap), ("theta", pair.theta), ("h", pair.h)];
             emit_method(&inputs, &m.name(), &res, json)
         }
         Cmd::Compare { out, cases, seed, reps, map_gap_cells, map_h_cells } => {
@@ -448,7 +446,7 @@ fn main() -> ExitCode {
                 .spec()
                 .and_then(|s| rupture(&s, &SolveOptions::default()))
                 .map(Outcome::Bridge);
-            let inputs = [("r", pair.r), ("theta", pair.theta), ("suction", pair.suction)];
+            let inputs = [("r", pair.r), ("theta", pair.theta), ("h", pair.h)];
             emit(&inputs, &res, json)
         }
         Cmd::Profile { pair, gap, out, points } => {
@@ -498,13 +496,19 @@ fn main() -> ExitCode {
                     return Err(format!("--check {check}: at most 1000000 held-out points"));
                 }
                 let spec = tablegen::table::volume::volume_preset(&preset)?;
-                let bar = tablegen::progress::Progress::new("build-volume", spec.lines(), quiet);
+                let bar = clikit::progress::Progress::new("build-volume", spec.lines(), quiet);
                 let mut prov = build::provenance();
                 prov.solver = "exact constant-volume family (Delaunay arc-length quadrature, \
                     a-priori bound 1e-16), continued in (ln delta1, asinh H, ln delta2)"
                     .into();
                 let t0 = std::time::Instant::now();
-                let t = tablegen::table::volume::VolumeTable::build(spec, prov, check, &bar)?;
+                let t = tablegen::table::volume::VolumeTable::build(
+                    spec,
+                    prov,
+                    check,
+                    Some(&|n| bar.add(n)),
+                )?;
+                bar.finish();
                 t.save(&out).map_err(|e| e.to_string())?;
                 eprintln!(
                     "wrote {}: {} nodes, {} failed, built and checked in {:.1} s",
@@ -544,7 +548,7 @@ fn main() -> ExitCode {
                         .map_err(|_| "--scene: --theta takes one angle in degrees".to_string())?;
                     // MIN:MAX (a range of two ends): parsed as the list MIN,MAX, unit suffix kept.
                     let text = args.suction.as_deref().ok_or("--scene needs --suction MIN:MAX")?;
-                    let s = tablegen::suction::parse(&text.replacen(':', ",", 1))?;
+                    let s = clikit::suction::parse(&text.replacen(':', ",", 1))?;
                     let (lo, hi) = (
                         s.iter().copied().fold(f64::INFINITY, f64::min),
                         s.iter().copied().fold(0.0, f64::max),
@@ -628,7 +632,7 @@ fn emit_method(
         eprintln!("tablegen: {e}");
     }
     if json {
-        println!("{}", tablegen::report::method_json(inputs, name, res));
+        println!("{}", clikit::report::method_json(inputs, name, res));
     } else if let Ok(o) = res {
         match o {
             MethodOutcome::Bridge(b) => {
@@ -702,7 +706,7 @@ fn write_profile(spec: &BridgeSpec, b: &Bridge, out: &Path, n: usize) -> Result<
         "svg" => profile_svg(spec, b, &pts, c2),
         _ => return Err("the output must end in .svg or .csv".into()),
     };
-    charts::output::write(out, text.as_bytes()).map_err(|e| e.to_string())
+    outfile::write(out, text.as_bytes()).map_err(|e| e.to_string())
 }
 
 fn profile_svg(

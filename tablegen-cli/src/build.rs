@@ -1,8 +1,8 @@
 //! `tablegen build` and `tablegen merge`: tables written atomically, resumable, shardable.
 
+use clikit::progress::Progress;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-use tablegen::progress::Progress;
 use tablegen::table::build::{self, Shard};
 use tablegen::table::{ErrorStat, Provenance, Table, TableSpec};
 
@@ -278,8 +278,7 @@ pub fn merge_files(
 
 pub use tablegen::table::scene::SceneNeeds;
 
-/// Reads a packing and derives the ranges a table for it needs
-/// ([`tablegen::table::scene::scene_needs`]).
+/// Reads a packing and derives the ranges a table for it needs ([`SceneNeeds::of_pairs`]).
 pub fn scene_needs(
     path: &Path,
     theta: f64,
@@ -295,8 +294,14 @@ pub fn scene_needs(
             return Err(format!("{}: a contact list: give a packing", path.display()))
         }
     };
-    let name = path.display().to_string();
-    tablegen::table::scene::scene_needs(&p, &name, theta, sigma, s_lo, s_hi)
+    let st = p.radius_stats();
+    let rupt = |r1: f64, r2: f64| tablegen::table::bridge_reach(None, theta, sigma, s_lo, r1, r2);
+    let max_reach = tablegen::table::max_bridge_reach(None, theta, sigma, s_lo, st.min, st.max);
+    let pairs =
+        packing::pairs(&p, rupt, max_reach).map_err(|e| format!("{}: {e}", path.display()))?;
+    SceneNeeds::of_pairs(pairs.iter().map(|q| (q.r1, q.r2)), sigma, s_lo, s_hi).ok_or_else(|| {
+        format!("{}: no pair of grains can hold a bridge at these suctions", path.display())
+    })
 }
 
 /// The smallest grid meeting `tol` ([`tablegen::table::scene::scene_table`]), with this

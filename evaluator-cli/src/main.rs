@@ -4,32 +4,32 @@
 //! range, or a masked neighbourhood) or a computation failed, 2 invalid input or arguments,
 //! 3 the table file is missing or invalid, 4 a packing or measured-curve file is invalid.
 
-// Every print to standard output goes through charts::output::print: `| head` ends the
+// Every print to standard output goes through outfile::print: `| head` ends the
 // process quietly (141), a full disk with a message (1), never a panic. These shadow std's macros
 // in this file and in the modules declared below.
 macro_rules! print {
-    ($($t:tt)*) => { charts::output::print(&format!($($t)*)) };
+    ($($t:tt)*) => { outfile::print(&format!($($t)*)) };
 }
 macro_rules! println {
-    () => { charts::output::print("\n") };
-    ($($t:tt)*) => { charts::output::print(&format!("{}\n", format_args!($($t)*))) };
+    () => { outfile::print("\n") };
+    ($($t:tt)*) => { outfile::print(&format!("{}\n", format_args!($($t)*))) };
 }
 
-mod curve_cmd;
-mod study_cmd;
+mod curve;
+mod plot;
+mod record;
+mod study;
 
 use clap::{Parser, Subcommand};
-use std::path::PathBuf;
+use clikit::report::table_json;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use tablegen::report::table_json;
 use tablegen::table::{Table, TableError, TableOutcome};
 
-/// The shipped default table (tables/default.h5 in the source tree), unless CAPBRIDGE_TABLE
-/// names another.
-fn default_table() -> PathBuf {
-    std::env::var_os("CAPBRIDGE_TABLE").map(PathBuf::from).unwrap_or_else(|| {
-        PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../tables/default.h5"))
-    })
+/// The default table (`default.h5`): $CAPBRIDGE_TABLE, next to the binary, the XDG data
+/// directories, then the source tree it was built from ([`clikit::tables::find`]).
+fn default_table() -> Result<PathBuf, String> {
+    clikit::tables::find("default.h5", Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/..")))
 }
 
 #[derive(Parser)]
@@ -48,10 +48,10 @@ struct Cli {
 #[derive(Subcommand)]
 enum Cmd {
     /// Water retention curves of packings (one or many, in parallel).
-    Curve(curve_cmd::CurveArgs),
+    Curve(curve::CurveArgs),
     /// The parametric study: grain-size distributions, contact angle, surface tension,
     /// pendular validity and the measured curve, as CSVs and charts.
-    Study(study_cmd::StudyArgs),
+    Study(study::StudyArgs),
     /// One bridge from a table (same JSON keys as `tablegen solve`, plus "interpolated": true).
     Query {
         /// The table (default: the shipped tables/default.h5, or $CAPBRIDGE_TABLE).
@@ -66,9 +66,9 @@ enum Cmd {
         /// Contact angle in degrees.
         #[arg(long, default_value_t = 0.0)]
         theta: f64,
-        /// Reduced suction H = s R2 / sigma.
-        #[arg(long, allow_negative_numbers = true)]
-        suction: f64,
+        /// Reduced suction H = s R2 / sigma (dimensionless; `--suction` is always in Pa).
+        #[arg(long = "h", short = 'H', allow_negative_numbers = true)]
+        h: f64,
         /// Print one JSON object.
         #[arg(long)]
         json: bool,
@@ -78,10 +78,16 @@ enum Cmd {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.cmd {
-        Cmd::Curve(args) => curve_cmd::run(args, default_table()),
-        Cmd::Study(args) => study_cmd::run(args, default_table()),
-        Cmd::Query { table, r, gap, theta, suction, json } => {
-            let path = table.unwrap_or_else(default_table);
+        Cmd::Curve(args) => curve::run(args, default_table()),
+        Cmd::Study(args) => study::run(args, default_table()),
+        Cmd::Query { table, r, gap, theta, h, json } => {
+            let path = match table.map_or_else(default_table, Ok) {
+                Ok(p) => p,
+                Err(e) => {
+                    eprintln!("evaluator: {e}");
+                    return ExitCode::from(3);
+                }
+            };
             let t = match Table::load_complete(&path) {
                 Ok(t) => t,
                 Err(e) => {
@@ -89,7 +95,7 @@ fn main() -> ExitCode {
                     return ExitCode::from(3);
                 }
             };
-            let res = t.query(r, gap, theta, suction);
+            let res = t.query(r, gap, theta, h);
             if let Err(e) = &res {
                 eprintln!("evaluator: {e}");
             }
@@ -101,7 +107,7 @@ fn main() -> ExitCode {
                     return ExitCode::from(1);
                 }
             }
-            let inputs = [("r", r), ("gap", gap), ("theta", theta), ("suction", suction)];
+            let inputs = [("r", r), ("gap", gap), ("theta", theta), ("h", h)];
             if json {
                 println!("{}", table_json(&inputs, &res));
             } else {
