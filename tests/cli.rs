@@ -293,3 +293,108 @@ fn constant_volume_commands_answer_with_the_shared_keys_plus_the_suction() {
     assert_eq!(code, 0, "{v}");
     assert!(v["delta2"].is_null() && v["wall_contact_radius"].as_f64().unwrap() > 0.0, "{v}");
 }
+
+/// `tablegen export yade`: the ten files Yade opens, each parsing back with Yade's layout, the
+/// rows equal to `tablegen solve` at their (r, theta, H, D*), the last row of a distance block
+/// the last suction bridged there (the next one is `no_bridge`), and bad options exit 2.
+#[test]
+fn export_yade_files_hold_what_solve_answers() {
+    let dir = std::env::temp_dir().join(format!("capbridge-export-yade-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let d = dir.to_str().unwrap();
+    let (code, _, err) = tablegen(&[
+        "export",
+        "yade",
+        "--theta",
+        "30",
+        "--out",
+        d,
+        "--d-nodes",
+        "7",
+        "--h-nodes",
+        "9",
+        "--h-min",
+        "0.05",
+        "--h-max",
+        "5000",
+        "--d-spacing",
+        "quadratic",
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    names.sort();
+    assert_eq!(names.len(), 11, "{names:?}");
+    assert!(names.contains(&"capbridge-export_theta30.json".to_string()));
+    let mut checked = 0;
+    for &ratio in &tablegen::export::yade::YADE_RATIOS {
+        let name = tablegen::export::yade::file_name(ratio, "_theta30");
+        let text = std::fs::read_to_string(dir.join(&name)).unwrap();
+        let f = tablegen::export::yade::parse(&text, &name).unwrap();
+        assert_eq!(f.ratio, ratio);
+        assert_eq!(f.blocks.len(), 7);
+        let r = (1.0 / ratio).to_string();
+        for (k, b) in f.blocks.iter().enumerate() {
+            // First, middle and last row of every other block, against a cold solve.
+            let picks = [0, b.rows.len() / 2, b.rows.len() - 1];
+            for &i in picks.iter().filter(|_| k % 2 == 0 || ratio == 10.0) {
+                let row = &b.rows[i];
+                let (h, gap) = (format!("{:e}", row.u), format!("{:e}", row.d));
+                let (c, v, e) = json(&[
+                    "solve",
+                    "--r",
+                    &r,
+                    "--theta",
+                    "30",
+                    "--suction",
+                    &h,
+                    "--gap",
+                    &gap,
+                    "--json",
+                ]);
+                assert_eq!((c, v["status"].as_str()), (0, Some("ok")), "{name} {row:?} {e}");
+                for (key, x) in [
+                    ("volume", row.v),
+                    ("force", row.f),
+                    ("delta1", row.delta1),
+                    ("delta2", row.delta2),
+                ] {
+                    let y = v[key].as_f64().unwrap();
+                    assert!(
+                        (x - y).abs() <= 1e-9 * y.abs(),
+                        "{name} D={gap} H={h} {key}: {x} vs {y}"
+                    );
+                }
+                checked += 1;
+            }
+            // The block stops where the bridge does: the next suction of the grid has none.
+            let last = b.rows.last().unwrap().u;
+            if let Some(next) = f.blocks[0].rows.iter().map(|x| x.u).find(|&u| u > last) {
+                let (h, gap) = (format!("{next:e}"), format!("{:e}", b.d));
+                let (_, v, _) = json(&[
+                    "solve",
+                    "--r",
+                    &r,
+                    "--theta",
+                    "30",
+                    "--suction",
+                    &h,
+                    "--gap",
+                    &gap,
+                    "--json",
+                ]);
+                assert_eq!(v["status"], "no_bridge", "{name} D={gap} H={h}");
+            }
+        }
+    }
+    assert!(checked > 100, "{checked}");
+    for bad in [["--theta", "95"], ["--d-nodes", "1"], ["--h-max", "0"], ["--suffix", "a/b"]] {
+        let (code, _, err) = tablegen(&["export", "yade", "--out", d, bad[0], bad[1], "--quiet"]);
+        assert_eq!(code, 2, "{bad:?}: {err}");
+        assert!(err.contains(bad[0].trim_start_matches('-')), "{bad:?}: {err}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

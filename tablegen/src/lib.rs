@@ -25,6 +25,7 @@
 
 pub mod bridge;
 pub mod compare;
+pub mod export;
 pub mod family;
 pub mod geometry;
 pub mod meridian;

@@ -19,6 +19,8 @@ macro_rules! println {
 mod build;
 #[path = "cli/compare.rs"]
 mod compare;
+#[path = "cli/export.rs"]
+mod export;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use tablegen::methods::{Method, MethodError, MethodOutcome};
@@ -157,6 +159,9 @@ enum Cmd {
         #[arg(long, short)]
         quiet: bool,
     },
+    /// Files for another program's own capillary law, from the exact solver.
+    #[command(subcommand)]
+    Export(ExportCmd),
     /// Join shard files (from `build --shard K/N`) into one table, and check it.
     Merge {
         /// Shard files.
@@ -172,6 +177,12 @@ enum Cmd {
         #[arg(long)]
         quiet: bool,
     },
+}
+
+#[derive(Subcommand)]
+enum ExportCmd {
+    /// Yade's `M(r=...)` files for Law2_ScGeom_CapillaryPhys_Capillarity.
+    Yade(export::YadeArgs),
 }
 
 #[derive(Args)]
@@ -588,6 +599,13 @@ fn main() -> ExitCode {
                 }
             }
         }
+        Cmd::Export(ExportCmd::Yade(a)) => export::run(&a).map_or_else(
+            |(code, e)| {
+                eprintln!("tablegen export yade: {e}");
+                ExitCode::from(code)
+            },
+            |()| ExitCode::SUCCESS,
+        ),
         Cmd::Merge { shards, out, check, quiet } => {
             match build::merge_files(&shards, &out, check, quiet) {
                 Ok(_) => ExitCode::SUCCESS,
