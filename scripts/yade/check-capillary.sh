@@ -5,6 +5,7 @@
 # the unit tests (scripts/test never runs it). About a minute on 2 cores.
 #
 #   scripts/yade/check-capillary.sh [PACKING] [--theta T] [--suctions 1000,...] [--keep DIR]
+#        [--out PREFIX]   (default docs/yade-capillary: writes PREFIX.csv and PREFIX.svg)
 #
 # 1. `tablegen export yade` writes the M(r=...) files twice: Yade's own sampling (80 evenly
 #    spaced distances x 350 suctions) and a denser one (200 distances, quadratic spacing).
@@ -24,12 +25,14 @@ theta=0
 suctions=1000,3000,10000,30000,100000,300000,1000000
 sigma=0.0728
 keep=
+prefix=$root/docs/yade-capillary
 while [[ $# -gt 0 ]]; do
   case $1 in
     --theta) theta=${2:?--theta needs a value}; shift 2 ;;
     --suctions) suctions=${2:?--suctions needs a list in Pa}; shift 2 ;;
     --keep) keep=${2:?--keep needs a directory}; shift 2 ;;
-    -h|--help) sed -n 2,20p "$0"; exit 0 ;;
+    --out) prefix=$(realpath -m "${2:?--out needs a prefix}"); shift 2 ;;
+    -h|--help) sed -n 2,22p "$0"; exit 0 ;;
     -*) echo "check-capillary.sh: unknown option $1" >&2; exit 2 ;;
     *) packing=$1; shift ;;
   esac
@@ -70,8 +73,8 @@ step "comparison"
 python3 "$root/scripts/yade/compare_capillary.py" --evaluator "$work/evaluator.json" \
   --yade "yade=$work/yade.json" --yade "dense=$work/dense.json" --yade "yade+fusion=$work/fusion.json" \
   --tablegen "$tg" --theta "$theta" --surface-tension "$sigma" --sample 200 \
-  --csv "$root/docs/yade-capillary.csv" --measured-dir "$work"
+  --csv "$prefix.csv" --measured-dir "$work"
 "$ev" curve "$packing" --theta "$theta" --surface-tension "$sigma" --suction "1:1000:30kPa" \
-  --measured "$work/yade-sr-yade.dat" --measured-unit Pa --plot "$root/docs/yade-capillary.svg" \
+  --measured "$work/yade-sr-yade.dat" --measured-unit Pa --plot "$prefix.svg" \
   --out "$work/curve.csv"
-echo "wrote docs/yade-capillary.csv and docs/yade-capillary.svg" >&2
+echo "wrote $prefix.csv and $prefix.svg" >&2

@@ -81,6 +81,7 @@ for s in [float(x) for x in a.suctions.split(",")]:
     stress = [[0.0] * 3 for _ in range(3)]
     fused = 0
     contacts = []
+    menisci = {}  # body id -> [(unit normal away from the body, filling angle on it, radians)]
     for i in O.interactions:
         if not i.isReal or not i.phys.meniscus:
             continue
@@ -100,10 +101,28 @@ for s in [float(x) for x in a.suctions.split(",")]:
             for v in range(3):
                 stress[u][v] += fmag * n[u] * l[v] / vcell
         contacts.append([min(r1, r2), max(r1, r2), gap, p.vMeniscus, fmag])
+        # Yade stores Delta1 = the larger filling angle (on the smaller sphere) and Delta2 the
+        # smaller; its fusion check gives Delta1 to body id1 whichever is smaller. Here each
+        # angle goes to its own sphere, for the same overlap test done right.
+        small_first = r1 <= r2
+        a1 = (p.Delta1 if small_first else p.Delta2) * math.pi / 180
+        a2 = (p.Delta2 if small_first else p.Delta1) * math.pi / 180
+        menisci.setdefault(i.id1, []).append((n, a1, i))
+        menisci.setdefault(i.id2, []).append((-n, a2, i))
+    # Two menisci on a grain overlap when their filling angles add up to more than the angle
+    # between their axes (Yade's criterion in checkFusion).
+    overlapping = set()
+    for lst in menisci.values():
+        for x in range(len(lst)):
+            for y in range(x + 1, len(lst)):
+                c = max(-1.0, min(1.0, lst[x][0].dot(lst[y][0])))
+                if lst[x][1] + lst[y][1] > math.acos(c):
+                    overlapping.add((lst[x][2].id1, lst[x][2].id2))
+                    overlapping.add((lst[y][2].id1, lst[y][2].id2))
     out["points"].append({
         "suction_pa": s, "bridges": bridges, "water_volume": vol, "force_sum": fsum,
         "stress_mean": (stress[0][0] + stress[1][1] + stress[2][2]) / 3.0,
-        "fused": fused, "interactions": len(O.interactions), "contacts": contacts})
+        "fused": fused, "fused_own_angles": len(overlapping), "interactions": len(O.interactions), "contacts": contacts})
     sys.stderr.write("yade: suction %g Pa: %d bridges, V = %.6e m^3\n" % (s, bridges, vol))
 
 tmp = a.out + ".tmp"

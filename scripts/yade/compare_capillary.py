@@ -101,7 +101,7 @@ for spec in a.yade:
             "stress_mean_yade": p["stress_mean"], "stress_mean_exact": e["capillary_stress_mean"],
             "stress_mean_rel_diff": rel(p["stress_mean"], e["capillary_stress_mean"]),
             "sr_yade": p["water_volume"] / vvoid, "sr_exact": e["saturation"],
-            "fused_yade": p.get("fused", 0), "merged_fraction_exact": e["merged_fraction"],
+            "fused_yade": p.get("fused", 0), "fused_own_angles": p.get("fused_own_angles", 0), "merged_fraction_exact": e["merged_fraction"],
             "sample": len(sample), "sample_beyond_rupture": beyond,
             "v_err_median": statistics.median(ev_err) if ev_err else float("nan"),
             "v_err_max": max(ev_err) if ev_err else float("nan"),
