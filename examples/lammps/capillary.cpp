@@ -199,7 +199,7 @@ int pull(const cb_volume_table *t) {
     check(cb_volume_contact_rupture_gap(tab, &rupt_table), "cb_volume_contact_rupture_gap");
     cb_volume_contact_free(tab);
 
-    double err_table = 0.0, err_exact = 0.0, break_gap = -1.0, last_bridged = 0.0;
+    double err_table = 0.0, err_exact = 0.0, break_gap = -1.0, last_bridged = 0.0, worst_gap = 0.0;
     int steps = 0, compared = 0;
     auto t0 = std::chrono::steady_clock::now();
     while (steps < 20000) {
@@ -226,8 +226,11 @@ int pull(const cb_volume_table *t) {
             err_table = std::fmax(err_table, std::fabs(f_lammps - bt.force) / bt.force);
             compared++;
         }
-        if (be.status == CB_STATUS_BRIDGE && gap > 0.0)
-            err_exact = std::fmax(err_exact, std::fabs(f_lammps - be.force) / be.force);
+        if (be.status == CB_STATUS_BRIDGE && gap > 0.0 &&
+            std::fabs(f_lammps - be.force) / be.force > err_exact) {
+            err_exact = std::fabs(f_lammps - be.force) / be.force;
+            worst_gap = gap;
+        }
         if (steps % 1000 == 0)
             std::printf("pull step %d gap* %.6e F*_lammps %.8e F*_exact %.8e\n", steps, gap,
                         f_lammps, be.force);
@@ -239,8 +242,9 @@ int pull(const cb_volume_table *t) {
     double step_star = v * dt / r2;
     std::printf("pull r %.3g theta %g V* %g: %d steps compared (%.0f steps/s with the references)\n",
                 r1 / r2, kTheta, kVstar, compared, steps / secs);
-    std::printf("pull force max relative error: vs cb_volume_bridge %.3e, vs exact solver %.3e\n",
-                err_table, err_exact);
+    std::printf("pull force max relative error: vs cb_volume_bridge %.3e, vs exact solver %.3e "
+                "(at gap* %.6e = %.4f of the exact rupture gap)\n",
+                err_table, err_exact, worst_gap, worst_gap / rupt_exact);
     std::printf("pull rupture gap*: exact %.8e, table %.8e (rel %.3e); LAMMPS broke between "
                 "%.8e and %.8e (last bridged rel %.3e, step %.2e)\n",
                 rupt_exact, rupt_table, (rupt_table - rupt_exact) / rupt_exact, last_bridged,
