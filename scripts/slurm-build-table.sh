@@ -3,7 +3,7 @@
 #
 #   sbatch --array=1-32 scripts/slurm-build-table.sh accurate /scratch/tables/accurate
 #   # when all array tasks are done:
-#   sbatch --dependency=afterok:<jobid> --export=MERGE=1 scripts/slurm-build-table.sh accurate /scratch/tables/accurate
+#   sbatch --cpus-per-task=1 --dependency=afterok:<jobid> --export=MERGE=1 scripts/slurm-build-table.sh accurate /scratch/tables/accurate
 #
 # Arguments: PRESET OUTPUT_PREFIX [extra tablegen build options...]
 #SBATCH --job-name=tablegen

@@ -68,12 +68,16 @@ impl Progress {
         }
     }
 
-    /// Draws the final state and ends the line.
+    /// Draws the final state (unless `add` just drew it: off a terminal every line stays in
+    /// the log, so it must not appear twice) and ends the line.
     pub fn finish(&self) {
         if self.quiet {
             return;
         }
-        self.draw(self.done.load(Ordering::Relaxed));
+        let done = self.done.load(Ordering::Relaxed);
+        if self.tty || done < self.total {
+            self.draw(done);
+        }
         if self.tty {
             eprintln!();
         }
