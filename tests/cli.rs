@@ -357,3 +357,31 @@ fn export_yade_files_hold_what_solve_answers() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn build_axes_take_one_value_as_every_other_command_does() {
+    // `--theta 20` is one contact angle in `build` as in `solve`: the table has that one angle
+    // and answers there (and only there).
+    let dir = std::env::temp_dir().join(format!("tablegen-one-theta-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("t.h5");
+    let (code, _, err) = tablegen(&[
+        "build",
+        "--preset",
+        "tiny",
+        "--theta",
+        "20",
+        "--check",
+        "0",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let t = tablegen::table::Table::load(&out).unwrap();
+    assert_eq!((t.spec.theta.lo, t.spec.theta.hi, t.spec.theta.n), (20.0, 20.0, 1));
+    let (code, _, err) = tablegen(&["build", "--preset", "tiny", "--theta", "20:x", "--out", "-"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("expected one value or MIN:MAX:N"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -28,9 +28,15 @@ fn query_matches_the_exact_solver_key_by_key() {
         let (c2, e, _) = run(&tablegen_bin(), &[&["solve"][..], &args[..]].concat());
         assert_eq!((c1, c2), (0, 0));
         assert_eq!(t["interpolated"], true);
-        for k in ["status", "volume", "force", "delta1", "delta2", "rupture_gap"] {
-            assert!(e.get(k).is_some() && t.get(k).is_some(), "key {k}");
-        }
+        // The same keys, whatever is null in one of them.
+        let keys = |v: &Value| {
+            let mut k: Vec<String> = v.as_object().unwrap().keys().cloned().collect();
+            k.retain(|k| k != "interpolated");
+            k.sort();
+            k
+        };
+        assert_eq!(keys(&t), keys(&e), "query {t}\nsolve {e}");
+        assert_eq!(t["branch"], "stable");
         assert_eq!(t["status"], e["status"]);
         for k in ["volume", "force", "rupture_gap"] {
             let (a, b) = (t[k].as_f64().unwrap(), e[k].as_f64().unwrap());

@@ -37,6 +37,31 @@ pub fn bridge_fields(b: &Bridge) -> Map<String, Value> {
     }
 }
 
+/// The keys every single-bridge answer carries (`tablegen solve`, `rupture`, the methods,
+/// `evaluator query`), `null` where the answer has no such value: a script compares them key by
+/// key.
+pub const BRIDGE_KEYS: [&str; 11] = [
+    "gap",
+    "volume",
+    "force",
+    "delta1",
+    "delta2",
+    "neck_radius",
+    "min_radius",
+    "area",
+    "rupture_gap",
+    "branch",
+    "diagnostics",
+];
+
+/// Fills in the keys of [`BRIDGE_KEYS`] an answer does not give, as `null`.
+fn complete(mut m: Map<String, Value>) -> Map<String, Value> {
+    for k in BRIDGE_KEYS {
+        m.entry(k).or_insert(Value::Null);
+    }
+    m
+}
+
 /// The inputs and the method's name: the head of every answer.
 fn head(inputs: &[(&str, f64)], method: &str) -> Map<String, Value> {
     let mut m = Map::new();
@@ -89,7 +114,7 @@ pub fn outcome_json(
         }
         Err(e) => failed(&mut m, e.to_string()),
     }
-    Value::Object(m)
+    Value::Object(complete(m))
 }
 
 /// The answer of an approximate method, with the same keys as [`outcome_json`] (fields a method
@@ -116,11 +141,13 @@ pub fn method_json(
         }
         Err(e) => failed(&mut m, e.to_string()),
     }
-    Value::Object(m)
+    Value::Object(complete(m))
 }
 
 /// The answer of a table query, with the same keys as [`outcome_json`] plus
-/// `"interpolated": true`.
+/// `"interpolated": true`. A table holds V*, F*, the filling angles and the rupture gap of the
+/// stable bridge; the profile's `neck_radius`, `min_radius` and `area` are `null` (the exact
+/// solver, `tablegen solve`, gives them).
 pub fn table_json(inputs: &[(&str, f64)], result: &Result<TableOutcome, TableError>) -> Value {
     let mut m = head(inputs, "table");
     m.insert("interpolated".into(), json!(true));
@@ -132,6 +159,7 @@ pub fn table_json(inputs: &[(&str, f64)], result: &Result<TableOutcome, TableErr
             m.insert("delta1".into(), json!(b.delta1));
             m.insert("delta2".into(), json!(b.delta2));
             m.insert("rupture_gap".into(), json!(b.rupture_gap));
+            m.insert("branch".into(), json!("stable"));
         }
         Ok(TableOutcome::NoBridge { rupture_gap }) => {
             no_bridge(&mut m, Some(*rupture_gap), beyond(*rupture_gap));
@@ -139,7 +167,7 @@ pub fn table_json(inputs: &[(&str, f64)], result: &Result<TableOutcome, TableErr
         }
         Err(e) => failed(&mut m, e.to_string()),
     }
-    Value::Object(m)
+    Value::Object(complete(m))
 }
 
 /// The fields of a constant-volume bridge: the keys of [`bridge_fields`] plus `suction` (H, any

@@ -11,10 +11,15 @@ pub fn preset(name: &str) -> Result<TableSpec, String> {
     tablegen::table::preset(name)
 }
 
-/// Parses `MIN:MAX:N` (N = 1 requires MIN = MAX).
+/// Parses `MIN:MAX:N` (N = 1 requires MIN = MAX), or one value `V` (= `V:V:1`): `--theta 20`
+/// means one contact angle here as in every other command.
 pub fn parse_range(field: &str, text: &str) -> Result<(f64, f64, usize), String> {
     let p: Vec<&str> = text.split(':').collect();
-    let bad = || format!("--{field} {text:?}: expected MIN:MAX:N");
+    let bad = || format!("--{field} {text:?}: expected one value or MIN:MAX:N");
+    if p.len() == 1 {
+        let v: f64 = p[0].trim().parse().map_err(|_| bad())?;
+        return Ok((v, v, 1));
+    }
     if p.len() != 3 {
         return Err(bad());
     }

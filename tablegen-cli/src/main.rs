@@ -192,13 +192,13 @@ struct BuildArgs {
     /// A named grid: default (the shipped table), accurate, million, tiny.
     #[arg(long, default_value = "default")]
     preset: String,
-    /// Radius-ratio axis MIN:MAX:N (ln-spaced), overriding the preset.
+    /// Radius ratios: one value, or an axis MIN:MAX:N (ln-spaced), overriding the preset.
     #[arg(long)]
     r: Option<String>,
-    /// Contact-angle axis MIN:MAX:N in degrees (N = 1 for one angle: MIN = MAX).
+    /// Contact angles in degrees: one value, or an axis MIN:MAX:N.
     #[arg(long)]
     theta: Option<String>,
-    /// Reduced-suction axis MIN:MAX:N (H = s R2/sigma, ln-spaced).
+    /// Reduced suctions H = s R2/sigma: one value, or an axis MIN:MAX:N (ln-spaced).
     #[arg(long)]
     h: Option<String>,
     /// Nodes along the gap coordinate s = sqrt(1 - D*/D*_rupt).
