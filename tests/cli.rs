@@ -139,7 +139,46 @@ fn profile_files_start_and_end_on_the_spheres() {
         svg.to_str().unwrap(),
     ]);
     assert_eq!(code, 0);
-    assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.starts_with("<svg"));
+    // To scale, with axes: tick labels on both axes, and each sphere whole (every point of its
+    // outline inside the plot area) and round (as wide as tall in px).
+    assert!(text.matches("class=\"tick-x\"").count() >= 3, "x axis with a scale");
+    assert!(text.matches("class=\"tick-y\"").count() >= 3, "y axis with a scale");
+    let attr = |tag: &str, name: &str| -> f64 {
+        let k = format!(" {name}=\"");
+        let i = tag.find(&k).unwrap() + k.len();
+        tag[i..i + tag[i..].find('"').unwrap()].parse().unwrap()
+    };
+    let area = &text[text.find("class=\"plot-area\"").unwrap()..];
+    let (x0, y0) = (attr(area, "x"), attr(area, "y"));
+    let (x1, y1) = (x0 + attr(area, "width"), y0 + attr(area, "height"));
+    for k in [1, 2] {
+        let at = text.find(&format!("class=\"series-{k}\" d=\"")).expect("sphere outline");
+        let d = &text[at + 20..];
+        let d = &d[..d.find('"').unwrap()];
+        let p: Vec<(f64, f64)> = (d.split(['M', 'L']).filter(|s| !s.is_empty()))
+            .map(|s| s.split_once(',').unwrap())
+            .map(|(a, b)| (a.parse().unwrap(), b.parse().unwrap()))
+            .collect();
+        assert_eq!(p.len(), 181, "one unbroken outline");
+        assert!(
+            p.iter().all(|q| q.0 > x0 && q.0 < x1 && q.1 > y0 && q.1 < y1),
+            "sphere {k} cropped"
+        );
+        let span = |f: fn(&(f64, f64)) -> f64| {
+            let v: Vec<f64> = p.iter().map(f).collect();
+            v.iter().cloned().fold(f64::MIN, f64::max) - v.iter().cloned().fold(f64::MAX, f64::min)
+        };
+        assert!((span(|q| q.0) - span(|q| q.1)).abs() < 1.0, "sphere {k} not round");
+    }
+    let pdf = dir.join("p.pdf");
+    let args =
+        ["profile", "--r", "0.5", "--gap", "0.05", "--theta", "30", "--suction", "5", "--out"];
+    let (code, _, err) = tablegen(&[&args[..], &[pdf.to_str().unwrap()]].concat());
+    assert_eq!(code, 0, "{err}");
+    assert!(std::fs::read(&pdf).unwrap().starts_with(b"%PDF-"));
+    std::fs::remove_file(&pdf).unwrap();
     // A refused output leaves nothing behind.
     let bad = dir.join("p.txt");
     let (code, _, err) = tablegen(&[
@@ -154,7 +193,7 @@ fn profile_files_start_and_end_on_the_spheres() {
         bad.to_str().unwrap(),
     ]);
     assert_ne!(code, 0);
-    assert!(err.contains(".svg or .csv"));
+    assert!(err.contains(".svg, .png, .pdf or .csv"), "{err}");
     assert!(!bad.exists());
     let leftovers: Vec<_> = std::fs::read_dir(&dir)
         .unwrap()

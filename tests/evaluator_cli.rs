@@ -299,6 +299,19 @@ fn batch_plot_and_measured() {
     ]);
     assert_eq!(c, 0, "{err}");
     assert_eq!(&std::fs::read(&png).unwrap()[1..4], b"PNG");
+    // PDF, in process, with Sr on a log axis.
+    let pdf = d.join("curve.pdf");
+    let (c, _, err) = curve(&[
+        &data("packings/mono-2000.spheres"),
+        "--suction",
+        "3kPa",
+        "--log-sr",
+        "--plot",
+        pdf.to_str().unwrap(),
+    ]);
+    assert_eq!(c, 0, "{err}");
+    let bytes = std::fs::read(&pdf).unwrap();
+    assert!(bytes.starts_with(b"%PDF-") && bytes.len() > 2000, "{} bytes", bytes.len());
     let leftovers = std::fs::read_dir(&d)
         .unwrap()
         .filter_map(|e| e.ok())

@@ -389,7 +389,7 @@ fn arguments_are_checked_before_the_work_with_exit_2() {
     assert!(err.contains("--contact-tolerance NaN must be finite and >= 0"), "{err}");
     let (c, out, err) = run(&["--plot", "x.txt"]);
     assert_eq!(c, 2, "{err}");
-    assert!(err.contains("--plot x.txt: must end in .svg or .png"), "{err}");
+    assert!(err.contains("--plot x.txt: must end in .svg, .png or .pdf"), "{err}");
     assert!(out.is_empty(), "the curve was computed and printed first: {out}");
 }
 

@@ -36,10 +36,11 @@ pub(crate) type Entry<'a> = (Swatch<'a>, &'a str);
 
 const ROW: f64 = 18.0;
 
-/// Width of one entry column: swatch, gap, the longest label.
+/// Width of one entry column: swatch, gap, the longest label (legend text is mostly letters,
+/// narrower than the digits of tick labels that [`CHAR_W`] is sized for).
 fn column_width(entries: &[Entry]) -> f64 {
     let chars = entries.iter().map(|e| text_chars(e.1)).fold(0.0, f64::max);
-    44.0 + chars * CHAR_W
+    44.0 + chars * 0.9 * CHAR_W
 }
 
 /// The legend's columns when it may be `avail` px wide (at least one).

@@ -33,8 +33,8 @@ pub struct Style {
     pub color: Option<String>,
     /// Fill the polygon the points make (closed back to the first point) with this SVG colour,
     /// under the line; for shapes such as grains or a liquid region (see
-    /// [`crate::XyChart::equal_aspect`] to keep circles round). A fill without line or markers is
-    /// shown in the legend as a box of its colour.
+    /// [`crate::XyChart::equal_aspect`] to keep circles round). A filled series is shown in the legend
+    /// as a box of its fill colour.
     pub fill: Option<String>,
 }
 

@@ -132,9 +132,9 @@ impl XyChart {
         let colors = self.colors();
         let entries: Vec<_> = (self.series.iter().zip(&colors))
             .filter(|(s, _)| !s.label.is_empty())
-            .map(|(s, c)| match (&s.style.fill, s.style.line || s.style.marker.is_some()) {
-                (Some(fill), false) => (Swatch::Box(fill.as_str()), s.label.as_str()),
-                _ => (Swatch::Line(&s.style, c), s.label.as_str()),
+            .map(|(s, c)| match &s.style.fill {
+                Some(fill) => (Swatch::Box(fill.as_str()), s.label.as_str()),
+                None => (Swatch::Line(&s.style, c), s.label.as_str()),
             })
             .collect();
         let spec = |xr, yr| Spec {

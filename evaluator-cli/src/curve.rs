@@ -99,9 +99,13 @@ pub struct CurveArgs {
     /// Batch: write NAME.csv per packing and summary.csv into this directory.
     #[arg(long)]
     out_dir: Option<PathBuf>,
-    /// Draw the retention curve (log suction against Sr, pendular-validity on the right): .svg or .png.
+    /// Draw the retention curve (log suction against Sr, pendular-validity on the right): .svg,
+    /// .png or .pdf.
     #[arg(long)]
     plot: Option<PathBuf>,
+    /// In the plot, Sr on a log axis.
+    #[arg(long)]
+    log_sr: bool,
     /// A measured curve (suction, Sr) to overlay and compare.
     #[arg(long)]
     measured: Option<PathBuf>,
@@ -249,6 +253,7 @@ fn plot(
     path: &Path,
     curves: &[(String, Vec<Point>)],
     meas: Option<&measured::Measured>,
+    o: crate::plot::ChartOptions,
 ) -> Result<(), String> {
     let cs: Vec<(String, &[Point])> =
         curves.iter().map(|(n, p)| (n.clone(), p.as_slice())).collect();
@@ -256,6 +261,7 @@ fn plot(
         "Water retention (pendular bridges)",
         &cs,
         meas.map(|m| ("measured", m)),
+        o,
     );
     crate::plot::save(path, &c)
 }
@@ -305,8 +311,8 @@ fn run_inner(a: &CurveArgs, default_table: PathBuf) -> Result<(), Fail> {
     // Every argument is checked before the work (a plot with a bad extension was refused only
     // after the curves were computed).
     if let Some(p) = &a.plot {
-        if !matches!(p.extension().and_then(|e| e.to_str()), Some("svg" | "png")) {
-            return Err(Fail(2, format!("--plot {}: must end in .svg or .png", p.display())));
+        if charts::Format::from_path(p).is_none() {
+            return Err(Fail(2, format!("--plot {}: must end in .svg, .png or .pdf", p.display())));
         }
     }
     let m = Material {
@@ -522,7 +528,8 @@ fn run_inner(a: &CurveArgs, default_table: PathBuf) -> Result<(), Fail> {
                 )
             })
             .collect();
-        plot(p, &curves, meas.as_ref()).map_err(|e| Fail(1, e))?;
+        let o = crate::plot::ChartOptions { log_sr: a.log_sr };
+        plot(p, &curves, meas.as_ref(), o).map_err(|e| Fail(1, e))?;
         eprintln!("wrote {}", p.display());
     }
     Ok(())

@@ -41,6 +41,9 @@ pub struct StudyArgs {
     /// Output directory.
     #[arg(long, default_value = "docs/study")]
     out: PathBuf,
+    /// In the charts, Sr on a log axis.
+    #[arg(long)]
+    log_sr: bool,
 }
 
 struct Run {
@@ -59,10 +62,15 @@ fn load_scene(path: &str, table: &Table, m: &Material, s_lo: f64) -> Result<Scen
     }
 }
 
-fn chart(title: &str, runs: &[&Run], meas: Option<&measured::Measured>) -> charts::XyChart {
+fn chart(
+    title: &str,
+    runs: &[&Run],
+    meas: Option<&measured::Measured>,
+    o: crate::plot::ChartOptions,
+) -> charts::XyChart {
     let cs: Vec<(String, &[Point])> =
         runs.iter().map(|r| (r.label.clone(), r.points.as_slice())).collect();
-    crate::plot::retention_chart(title, &cs, meas.map(|m| ("measured (Hostun sand)", m)))
+    crate::plot::retention_chart(title, &cs, meas.map(|m| ("measured (Hostun sand)", m)), o)
 }
 
 /// Sr at suction `s` (Pa) by log-linear interpolation of a curve.
@@ -116,29 +124,35 @@ fn run_inner(a: &StudyArgs, default_table: PathBuf) -> Result<(), (u8, String)> 
     };
     let mut runs = Vec::new();
     for p in &a.packings {
-        runs.push(curve(p, 0.0, 0.0728, format!("{} (theta 0, water)", name(p)))?);
+        runs.push(curve(p, 0.0, 0.0728, format!("{} (θ = 0°, water)", name(p)))?);
     }
     let reference = &a.packings[0];
     let n_gsd = runs.len();
     for th in [20.0, 40.0, 60.0] {
-        runs.push(curve(reference, th, 0.0728, format!("{}: theta {th} deg", name(reference)))?);
+        runs.push(curve(reference, th, 0.0728, format!("{}: θ = {th}°", name(reference)))?);
     }
     for sigma in [0.050, 0.030] {
-        runs.push(curve(reference, 0.0, sigma, format!("{}: sigma {sigma} N/m", name(reference)))?);
+        runs.push(curve(reference, 0.0, sigma, format!("{}: σ = {sigma} N/m", name(reference)))?);
     }
     let mp = a.measured_packing.clone().unwrap_or_else(|| reference.clone());
     let mrun = if runs[..n_gsd].iter().any(|r| r.packing == mp) {
         None
     } else {
-        Some(curve(&mp, 0.0, 0.0728, format!("{} (theta 0, water)", name(&mp)))?)
+        Some(curve(&mp, 0.0, 0.0728, format!("{} (θ = 0°, water)", name(&mp)))?)
     };
     // Charts.
-    let save =
-        |f: &str, c: charts::XyChart| crate::plot::save(&a.out.join(f), &c).map_err(|e| (1, e));
+    // Each chart as SVG and, for viewers without SVG, PNG (both in process).
+    let o = crate::plot::ChartOptions { log_sr: a.log_sr };
+    let chart = |t: &str, r: &[&Run], m| chart(t, r, m, o);
+    let save = |f: &str, c: charts::XyChart| {
+        let path = a.out.join(f);
+        crate::plot::save(&path, &c).map_err(|e| (1, e))?;
+        crate::plot::save(&path.with_extension("png"), &c).map_err(|e| (1, e))
+    };
     save(
         "grain-size.svg",
         chart(
-            "Retention curves of the grain-size distributions (drying, water, theta 0)",
+            "Retention curves of the grain-size distributions (drying, water, θ = 0°)",
             &runs[..n_gsd].iter().collect::<Vec<_>>(),
             None,
         ),

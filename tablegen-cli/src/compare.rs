@@ -2,6 +2,32 @@
 //! and the constant-volume rupture comparison, all written under one output directory.
 
 use charts::{save_svg, Axis, CategoryMap, Figure, LegendPos, Marker, Series, Style, XyChart};
+
+/// The one colour and marker of each method (and closed form, by its name) in every figure, so
+/// that a method is recognised across figures and no two share a colour.
+pub fn look(name: &str) -> (&'static str, Marker) {
+    let table = |o4: &'static str, o6: &'static str| if name.contains("order 4") { o4 } else { o6 };
+    match name {
+        "exact" => ("#000000", Marker::Circle),
+        "toroidal" => ("#D55E00", Marker::Square),
+        "gorge" => ("#009E73", Marker::Triangle),
+        "polynomial4" => ("#56B4E9", Marker::Diamond),
+        "polynomial8" => ("#0072B2", Marker::Diamond),
+        "polynomial12" => ("#332288", Marker::Diamond),
+        "willett" | "willett_full" => ("#E69F00", Marker::Square),
+        "willett_simple" => ("#999933", Marker::Square),
+        "mikami" | "mikami_ln" => ("#CC79A7", Marker::Triangle),
+        "mikami_log10" => ("#882255", Marker::Triangle),
+        "soulie" | "soulie_fit" => ("#44AA99", Marker::Cross),
+        "rabinovich" => ("#661100", Marker::Cross),
+        "lian" => ("#117733", Marker::Circle),
+        "exact at constant volume" => ("#777777", Marker::Circle),
+        n if n.starts_with("table coarse") => (table("#88CCEE", "#6699CC"), Marker::Square),
+        n if n.starts_with("table fine") => (table("#DDCC77", "#AA7744"), Marker::Triangle),
+        n if n.starts_with("volume table") => ("#AA4499", Marker::Diamond),
+        _ => ("#BBBBBB", Marker::Cross),
+    }
+}
 use std::fmt::Write as _;
 use std::path::Path;
 use tablegen::compare::{self, Record, Row, Verdict};
@@ -140,7 +166,8 @@ fn records_csv(set: &[tablegen::sample::Case], records: &[Record]) -> String {
     s
 }
 
-/// Median time (x) against median and p95 error (y), one vertical segment per method.
+/// Median time (x) against median and p95 error (y), one vertical segment per method; the
+/// panels side by side, one legend (the F* panel has every method of the V* panel).
 fn speed_accuracy(rows: &[Row], n: usize) -> String {
     let panel = |quantity: &str, pick: fn(&Row) -> Option<(f64, f64)>| {
         let mut c = XyChart::new(
@@ -148,19 +175,16 @@ fn speed_accuracy(rows: &[Row], n: usize) -> String {
             Axis::log10("median time per evaluation (µs)"),
             Axis::log10(format!("relative error in {quantity}")),
         );
-        c.legend = LegendPos::Right;
-        c.width = 620.0;
-        for (i, r) in rows.iter().enumerate() {
+        c.width = 520.0;
+        c.height = 480.0;
+        for r in rows {
             let Some((med, p95)) = pick(r) else { continue };
             let t = r.time_median * 1e6;
             // A zero error (exact to the last bit) cannot sit on a log axis: floor it at 1e-17.
             let pts = vec![(t, med.max(1e-17)), (t, p95.max(1e-17))];
-            // Ten colours, then the same colours with other markers, dashed and open.
-            let markers =
-                [Marker::Circle, Marker::Square, Marker::Triangle, Marker::Diamond, Marker::Cross];
-            let marker = markers[(i + 2 * (i / 10)) % 5];
-            let mut style = Style::line_markers(marker).color(charts::PALETTE[i % 10]);
-            if i >= 10 {
+            let (color, marker) = look(&r.method);
+            let mut style = Style::line_markers(marker).color(color);
+            if r.method.contains("table") {
                 style = style.dashed().open();
             }
             let label = format!("{} ({} failed of {})", r.method, r.failures, r.n);
@@ -168,10 +192,13 @@ fn speed_accuracy(rows: &[Row], n: usize) -> String {
         }
         c
     };
-    Figure::new(format!("Speed against accuracy, {n} seeded bridges"), 1)
-        .with(panel("V*", |r| r.v_err))
-        .with(panel("F*", |r| r.f_err))
-        .to_svg()
+    let mut v = panel("V*", |r| r.v_err);
+    let mut f = panel("F*", |r| r.f_err);
+    v.legend = LegendPos::Hidden;
+    f.legend = LegendPos::Right;
+    // The V* panel's methods are a subset of the F* panel's: one legend serves both.
+    debug_assert!(v.series.iter().all(|s| f.series.iter().any(|t| t.label == s.label)));
+    Figure::new(format!("Speed against accuracy, {n} seeded bridges"), 2).with(v).with(f).to_svg()
 }
 
 const CLASSES: [&str; 4] =
@@ -189,9 +216,9 @@ fn stability_maps(cells: (usize, usize)) -> String {
     for m in [Method::Toroidal, Method::Gorge, Method::Polynomial(8)] {
         for (r, th) in MAP_PAIRS {
             let mut map = CategoryMap::new(
-                format!("{}: r = {r}, theta = {th} deg", m.name()),
-                Axis::linear("D* / D*_rupt").with_range(0.0, 1.0),
-                Axis::log10("H = s R2 / sigma").with_range(1e-2, 1e5),
+                format!("{}: r = {r}, θ = {th}°", m.name()),
+                Axis::linear("D*/D*_rupt").with_range(0.0, 1.0),
+                Axis::log10("H = sR₂/σ").with_range(1e-2, 1e5),
                 &CLASSES,
             );
             map.colors = CLASS_COLORS.iter().map(|s| s.to_string()).collect();
@@ -210,15 +237,14 @@ fn stability_maps(cells: (usize, usize)) -> String {
 /// The seed's Fig. 3: V* against D* at a few suctions, every method, for r = 1 and r = 0.5
 /// (one panel per suction: the gap scales differ by orders of magnitude).
 fn fig3() -> Result<String, String> {
-    let mut fig = Figure::new(
-        "Bridge volume against gap, all methods (cf. the seed's Fig. 3), theta = 30 deg",
-        3,
-    );
+    let mut fig =
+        Figure::new("Bridge volume against gap, all methods (cf. the seed's Fig. 3), θ = 30°", 3);
+    let c = |m: &Method| look(&m.name()).0;
     let methods = [
-        (Method::Exact, Style::line().width(2.4).color("#000000")),
-        (Method::Toroidal, Style::line().dashed().color(charts::PALETTE[1])),
-        (Method::Gorge, Style::markers(Marker::Circle).open().color(charts::PALETTE[2])),
-        (Method::Polynomial(8), Style::markers(Marker::Cross).color(charts::PALETTE[0])),
+        (Method::Exact, Style::line().width(2.4).color(c(&Method::Exact))),
+        (Method::Toroidal, Style::line().dashed().color(c(&Method::Toroidal))),
+        (Method::Gorge, Style::markers(Marker::Circle).open().color(c(&Method::Gorge))),
+        (Method::Polynomial(8), Style::markers(Marker::Cross).color(c(&Method::Polynomial(8)))),
     ];
     for r in [1.0, 0.5] {
         for h in [10.0, 100.0, 1000.0] {
@@ -229,12 +255,13 @@ fn fig3() -> Result<String, String> {
                 rupture(&spec, &SolveOptions::default()).map_err(|e| e.to_string())?.rupture_gap;
             let mut c = XyChart::new(
                 format!("r = {r}, H = {h}"),
-                Axis::linear("D* = D / R2").with_range(0.0, 1.05 * d_rupt),
-                Axis::linear("V* = V / R2^3"),
+                Axis::linear("D* = D/R₂").with_range(0.0, 1.05 * d_rupt),
+                Axis::linear("V* = V/R₂³"),
             );
             c.width = 420.0;
             c.height = 320.0;
-            c.legend = LegendPos::TopRight;
+            // One legend for the six panels, right of the first row, off the data.
+            c.legend = if r == 1.0 && h == 1000.0 { LegendPos::Right } else { LegendPos::Hidden };
             for (m, style) in &methods {
                 let pts: Vec<(f64, f64)> = (0..=30)
                     .map(|i| d_rupt * i as f64 / 30.0)
@@ -262,28 +289,33 @@ fn rupture_files(set: &[tablegen::sample::Case]) -> (String, String, (usize, usi
         }
         csv.push('\n');
     }
+    // Relative error against the exact constant-volume rupture (the gaps themselves span four
+    // decades and the closed forms lie within a few % of each other: on a gap-against-gap chart
+    // their markers hide one another).
     let mut c = XyChart::new(
-        format!("Constant-volume rupture gap ({} of {} bridges covered)", recs.len(), set.len()),
-        Axis::log10("exact constant-volume rupture gap D*"),
-        Axis::log10("closed-form rupture gap D*"),
+        format!(
+            "Constant-volume rupture gap: error against the exact solver ({} of {} bridges)",
+            recs.len(),
+            set.len()
+        ),
+        Axis::log10("V* = V/R₂³"),
+        Axis::log10("relative error in the rupture gap D*_rupt"),
     );
-    c.legend = LegendPos::TopLeft;
-    let lo = recs.iter().map(|r| r.exact).fold(f64::INFINITY, f64::min);
-    let hi = recs.iter().map(|r| r.exact).fold(0.0, f64::max);
-    c.series
-        .push(Series::new("y = x", vec![(lo, lo), (hi, hi)]).style(Style::line().color("#999")));
-    for (k, name) in ["lian", "willett", "mikami"].iter().enumerate() {
+    c.width = 600.0;
+    c.legend = LegendPos::Right;
+    for name in ["lian", "willett", "mikami"] {
         let pts = recs
             .iter()
-            .filter_map(|r| r.forms.iter().find(|f| f.0 == *name).map(|f| (r.exact, f.1)))
+            .filter_map(|r| r.forms.iter().find(|f| f.0 == name).map(|f| (r.volume, f.2.max(1e-6))))
             .collect();
-        let m = [Marker::Circle, Marker::Square, Marker::Triangle][k];
-        c.series.push(Series::new(*name, pts).style(Style::markers(m).open()));
+        let (color, m) = look(name);
+        c.series.push(Series::new(name, pts).style(Style::markers(m).open().color(color)));
     }
-    let pts = recs.iter().map(|r| (r.exact, r.suction_fold)).collect();
+    let pts =
+        recs.iter().map(|r| (r.volume, ((r.suction_fold - r.exact) / r.exact).abs())).collect();
     c.series.push(
         Series::new("constant-suction fold (a different rupture)", pts)
-            .style(Style::markers(Marker::Cross)),
+            .style(Style::markers(Marker::Cross).color("#999999")),
     );
     (csv, c.to_svg(), (recs.len(), set.len()))
 }
@@ -356,12 +388,13 @@ pub fn audit_volume(out: &Path) -> Result<String, String> {
     // Chart: rupture-distance error against V* (one series per formula and r), and the median
     // force error along the stretch against V* (one series per formula, r = 1 and r = 0.2).
     let mut left = XyChart::new(
-        "rupture distance (solid: theta 0, dashed: 40 deg)",
-        Axis::log10("V* = V/R2^3"),
+        "rupture distance (solid: θ = 0°, dashed: 40°)",
+        Axis::log10("V* = V/R₂³"),
         Axis::log10("relative error"),
     );
     let markers = [Marker::Circle, Marker::Square, Marker::Triangle, Marker::Cross];
-    for (k, n) in rnames.iter().enumerate() {
+    left.legend = LegendPos::Right;
+    for n in &rnames {
         for (j, &r) in [1.0, 0.2].iter().enumerate() {
             for &th in &[0.0, 40.0] {
                 let pts: Vec<(f64, f64)> = rows
@@ -374,21 +407,22 @@ pub fn audit_volume(out: &Path) -> Result<String, String> {
                             .map(|e| (x.volume, e.1.max(1e-6)))
                     })
                     .collect();
-                let mut st = Style::line_markers(markers[j % 4]).color(charts::PALETTE[k % 10]);
+                let mut st = Style::line_markers(markers[j % 4]).color(look(n).0);
                 if th > 0.0 {
                     st = st.dashed();
                 }
-                let label = if th > 0.0 { String::new() } else { format!("{n} r={r}") };
+                let label = format!("{n}, r = {r}, θ = {th}°");
                 left = left.with(Series::new(label, pts).style(st));
             }
         }
     }
     let mut right = XyChart::new(
-        "force, 0-95 % of the stretch: median error (theta 20 deg)",
-        Axis::log10("V* = V/R2^3"),
+        "force, 0–95 % of the stretch: median error (θ = 20°)",
+        Axis::log10("V* = V/R₂³"),
         Axis::log10("relative error"),
     );
-    for (k, n) in fnames.iter().enumerate() {
+    right.legend = LegendPos::Right;
+    for n in &fnames {
         for (j, &r) in [1.0, 0.2].iter().enumerate() {
             let pts: Vec<(f64, f64)> = rows
                 .iter()
@@ -401,8 +435,8 @@ pub fn audit_volume(out: &Path) -> Result<String, String> {
                         .map(|e| (x.volume, e.0.max(1e-6)))
                 })
                 .collect();
-            let st = Style::line_markers(markers[j]).color(charts::PALETTE[k % 10]);
-            right = right.with(Series::new(format!("{n} r={r}"), pts).style(st));
+            let st = Style::line_markers(markers[j]).color(look(n).0);
+            right = right.with(Series::new(format!("{n}, r = {r}"), pts).style(st));
         }
     }
     let fig = Figure::new("closed forms at constant volume against the exact solver", 2)

@@ -122,14 +122,15 @@ enum Cmd {
         #[arg(long)]
         json: bool,
     },
-    /// Draw (.svg) or write (.csv) the meridian profile of the stable bridge with both spheres.
+    /// Draw (.svg, .png, .pdf) or write (.csv) the meridian profile of the stable bridge with both
+    /// spheres.
     Profile {
         #[command(flatten)]
         pair: PairArgs,
         /// Gap D* = D/R2 (>= 0).
         #[arg(long, allow_negative_numbers = true)]
         gap: f64,
-        /// Output file, .svg or .csv.
+        /// Output file, .svg, .png, .pdf or .csv.
         #[arg(long)]
         out: PathBuf,
         /// Number of profile points.
@@ -455,8 +456,11 @@ fn main() -> ExitCode {
             // Every argument is checked before the work: the extension, and the memory the
             // points take (a sample and its text) before anything is allocated.
             let ext = out.extension().and_then(|e| e.to_str()).unwrap_or("");
-            if !matches!(ext, "svg" | "csv") {
-                eprintln!("tablegen profile: --out {}: must end in .svg or .csv", out.display());
+            if !matches!(ext, "svg" | "png" | "pdf" | "csv") {
+                eprintln!(
+                    "tablegen profile: --out {}: must end in .svg, .png, .pdf or .csv",
+                    out.display()
+                );
                 return ExitCode::from(2);
             }
             let need = tablegen::limits::bytes(&[points], 256);
@@ -705,76 +709,75 @@ fn write_profile(spec: &BridgeSpec, b: &Bridge, out: &Path, n: usize) -> Result<
             }
             s
         }
-        "svg" => profile_svg(spec, b, &pts, c2),
-        _ => return Err("the output must end in .svg or .csv".into()),
+        "svg" | "png" | "pdf" => {
+            let svg = profile_chart(spec, b, &pts, c2).to_svg();
+            return charts::save(out, &svg).map_err(|e| e.to_string());
+        }
+        _ => return Err("the output must end in .svg, .png, .pdf or .csv".into()),
     };
     outfile::write(out, text.as_bytes()).map_err(|e| e.to_string())
 }
 
-fn profile_svg(
+/// The bridge between its two whole spheres, to scale (lengths over R2 on both axes, equal
+/// aspect), with the bridge's numbers in the title and legend.
+fn profile_chart(
     spec: &BridgeSpec,
     b: &Bridge,
     pts: &[tablegen::profile::ProfilePoint],
     c2: f64,
-) -> String {
+) -> charts::XyChart {
+    use charts::{Axis, LegendPos, Series, Style, XyChart};
     let r = spec.r();
-    // Frame the bridge (the spheres are drawn whole and clipped), with its own aspect ratio.
-    let ymax = pts.iter().map(|p| p.y).fold(0.0, f64::max);
-    let xs = pts.iter().map(|p| p.x);
-    let (xa, xb) = (xs.clone().fold(f64::INFINITY, f64::min), xs.fold(f64::NEG_INFINITY, f64::max));
-    let pad = 0.6 * ymax;
-    let (x0, x1) = (xa - pad, xb + pad);
-    let span_y = 1.3 * ymax;
-    let w = 800.0;
-    let s = w / (x1 - x0);
-    let h = (2.0 * span_y * s).clamp(200.0, 1200.0);
-    let px = |x: f64| (x - x0) * s + 10.0;
-    let py = |y: f64| h / 2.0 - y * s + 30.0;
-    let mut path_up = String::new();
-    let mut path_dn = String::new();
-    for (i, p) in pts.iter().enumerate() {
-        let cmd = if i == 0 { 'M' } else { 'L' };
-        path_up += &format!("{cmd}{:.2},{:.2} ", px(p.x), py(p.y));
-        path_dn += &format!("{cmd}{:.2},{:.2} ", px(p.x), py(-p.y));
+    let circle = |cx: f64, rad: f64| -> Vec<(f64, f64)> {
+        (0..=180)
+            .map(|k| (k as f64 * std::f64::consts::TAU / 180.0).sin_cos())
+            .map(|(s, c)| (cx + rad * c, rad * s))
+            .collect()
+    };
+    let big = r.max(1.0);
+    let (x0, x1, ym) = (-r - 0.08 * big, c2 + 1.0 + 0.08 * big, 1.08 * big);
+    let mut c = XyChart::new(
+        format!(
+            "r = {r}, D* = {:.4}, θ = {:.1}°, H = {:.4}:  V* = {:.5e}, F* = {:.5e}",
+            b.gap,
+            spec.theta_deg(),
+            spec.h(),
+            b.volume,
+            b.force
+        ),
+        Axis::linear("x / R₂ (sphere 1 centred at 0)").with_range(x0, x1),
+        Axis::linear("y / R₂").with_range(-ym, ym),
+    );
+    c.equal_aspect = true;
+    c.grid = false;
+    c.legend = LegendPos::Below;
+    c.width = 820.0;
+    c.height = (((c.width - 100.0) * 2.0 * ym / (x1 - x0)) + 100.0).clamp(260.0, 1000.0);
+    // The liquid: the upper meniscus and back along the lower one (the closing chords run inside
+    // the spheres, drawn over it).
+    let mut liquid: Vec<(f64, f64)> = pts.iter().map(|p| (p.x, p.y)).collect();
+    liquid.extend(pts.iter().rev().map(|p| (p.x, -p.y)));
+    let water = Style { line: false, ..Style::line() }.filled_with("#bcd7f5");
+    c.series.push(Series::new("liquid bridge", liquid).style(water));
+    for (name, cx, rad) in [("sphere 1", 0.0, r), ("sphere 2", c2, 1.0)] {
+        let st = Style::line().width(1.0).color("#555555").filled_with("#d9d2c3");
+        c.series.push(Series::new(format!("{name}, radius {rad} R₂"), circle(cx, rad)).style(st));
     }
-    let back: String =
-        pts.iter().rev().map(|p| format!("L{:.2},{:.2} ", px(p.x), py(-p.y))).collect();
+    let mut men: Vec<(f64, f64)> = pts.iter().map(|p| (p.x, p.y)).collect();
+    men.push((f64::NAN, f64::NAN));
+    men.extend(pts.iter().map(|p| (p.x, -p.y)));
     let neck = match b.neck_radius {
-        Some(n) => format!("neck {n:.4}"),
+        Some(n) => format!("neck radius {n:.4}"),
         None => "no neck".into(),
     };
-    format!(
-        r##"<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" viewBox="0 0 {W} {H}" font-family="sans-serif" font-size="13">
-<rect width="100%" height="100%" fill="white"/>
-<path d="{up} {back} Z" fill="#bcd7f5" stroke="none"/>
-<line x1="0" y1="{ay:.2}" x2="{W}" y2="{ay:.2}" stroke="#999" stroke-dasharray="4 4"/>
-<circle cx="{c1x:.2}" cy="{ay:.2}" r="{r1:.2}" fill="#d9d2c3" stroke="#555"/>
-<circle cx="{c2x:.2}" cy="{ay:.2}" r="{r2:.2}" fill="#d9d2c3" stroke="#555"/>
-<path d="{up}" fill="none" stroke="#1f5fbf" stroke-width="2"/>
-<path d="{dn}" fill="none" stroke="#1f5fbf" stroke-width="2"/>
-<rect width="100%" height="44" fill="white" fill-opacity="0.85"/>
-<text x="10" y="18">r = {r}, D* = {gap:.4e}, theta = {th:.1} deg, H = {hh:.4e}</text>
-<text x="10" y="36">V* = {v:.6e}, F* = {f:.6e}, delta1 = {d1:.3} deg, delta2 = {d2:.3} deg, {neck}</text>
-</svg>
-"##,
-        W = w + 20.0,
-        H = h + 40.0,
-        gap = b.gap,
-        th = spec.theta_deg(),
-        hh = spec.h(),
-        v = b.volume,
-        f = b.force,
-        d1 = b.delta1,
-        d2 = b.delta2,
-        ay = py(0.0),
-        c1x = px(0.0),
-        r1 = r * s,
-        c2x = px(c2),
-        r2 = s,
-        up = path_up,
-        dn = path_dn,
-        back = back,
-    )
+    let label = format!("meniscus: δ₁ = {:.3}°, δ₂ = {:.3}°, {neck}", b.delta1, b.delta2);
+    c.series.push(Series::new(label, men).style(Style::line().width(2.0).color("#1f5fbf")));
+    let axis = vec![(x0, 0.0), (x1, 0.0)];
+    c.series.push(
+        Series::new("axis of revolution", axis)
+            .style(Style::line().width(0.8).dashed().color("#999999")),
+    );
+    c
 }
 
 fn demo() -> ExitCode {
