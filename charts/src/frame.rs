@@ -68,7 +68,7 @@ fn layout(s: &Spec, forced: Option<Rect>) -> Layout {
     let tx = ticks(xa, xr, w - 160.0, 80.0);
     let ty = ticks(ya, yr, h - 100.0, 55.0);
     let ty2 = s.y2.map(|(a, r)| ticks(a, r, h - 100.0, 55.0));
-    let (lw, ly) = (label_width(&ty), if ya.label.is_empty() { 0.0 } else { 24.0 });
+    let (lw, ly) = (label_width(&ty), if ya.label.is_empty() { 0.0 } else { 28.0 });
     let lw2 = ty2.as_ref().map(|t| label_width(t));
     let right = lw2.map_or(28.0, |l| {
         (l + 16.0 + if s.y2.is_some_and(|a| !a.0.label.is_empty()) { 24.0 } else { 0.0 }).round()
@@ -135,11 +135,19 @@ impl Frame {
             legend: l.legend,
         };
         let (cx, cy) = (N((plot.x0 + plot.x1) / 2.0), (plot.y0 + plot.y1) / 2.0);
+        // The title over the plot area, or over the whole chart when it is wider than the plot
+        // (about 9 px a character in 15 px bold); never off the chart's left edge.
+        let tw = 9.0 * crate::svg::text_chars(s.title);
+        let tx = if tw > plot.x1 - plot.x0 {
+            (l.w / 2.0).max(tw / 2.0 + 4.0)
+        } else {
+            (plot.x0 + plot.x1) / 2.0
+        };
         let mut out =
             format!("<rect width=\"{}\" height=\"{}\" fill=\"white\"/>\n", N(l.w), N(l.h));
         if !s.title.is_empty() {
             let b = r#"text-anchor="middle" font-size="15" font-weight="bold""#;
-            w!(out, "<text class=\"title\" x=\"{cx}\" y=\"24\" {b}>{}</text>\n", esc(s.title));
+            w!(out, "<text class=\"title\" x=\"{}\" y=\"24\" {b}>{}</text>\n", N(tx), esc(s.title));
         }
         let (mut gridp, mut tickp, mut labels) = (String::new(), String::new(), String::new());
         let mut axis = |ticks: &[Tick], sc: &Scaler, side: u8| {
@@ -182,9 +190,9 @@ impl Frame {
         let at = |x: f64, deg| format!("transform=\"translate({},{}) rotate({deg})\"", N(x), N(cy));
         // The y title's baseline 4 px left of the widest tick label (rotated text hangs to the
         // left of its baseline by its ascent, ~10 px at 13 px).
-        w!(out, "<text class=\"label-y\" {} {t}>{yl}</text>\n", at(plot.x0 - l.lw - 14.0, -90));
+        w!(out, "<text class=\"label-y\" {} {t}>{yl}</text>\n", at(plot.x0 - l.lw - 18.0, -90));
         if let (Some((a, _)), Some(lw2)) = (s.y2, l.lw2) {
-            let (tr, yl) = (at(plot.x1 + lw2 + 14.0, 90), esc(&a.label));
+            let (tr, yl) = (at(plot.x1 + lw2 + 18.0, 90), esc(&a.label));
             w!(out, "<text class=\"label-y2\" {tr} {t}>{yl}</text>\n");
         }
         (out, f)

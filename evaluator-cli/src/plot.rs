@@ -194,7 +194,9 @@ mod tests {
         assert_eq!(drawn.len(), 2 + 2 + 4, "two Sr curves, two fractions, four measured paths");
         assert_eq!(entries.len(), drawn.len(), "{entries:?}");
         // Each line drawn (colour, dash) has a legend sample drawn the same way.
-        let look = |t: &&str| (attr(t, "stroke").unwrap(), attr(t, "stroke-dasharray"));
+        fn look<'a>(t: &&'a str) -> (&'a str, Option<&'a str>) {
+            (attr(t, "stroke").unwrap(), attr(t, "stroke-dasharray"))
+        }
         let mut lines: Vec<_> = paths.iter().filter(|t| t.contains("series-")).map(look).collect();
         let mut samples: Vec<_> =
             paths.iter().filter(|t| t.contains("legend-line")).map(look).collect();

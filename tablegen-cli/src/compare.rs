@@ -294,14 +294,14 @@ fn rupture_files(set: &[tablegen::sample::Case]) -> (String, String, (usize, usi
     // their markers hide one another).
     let mut c = XyChart::new(
         format!(
-            "Constant-volume rupture gap: error against the exact solver ({} of {} bridges)",
+            "Rupture at constant volume: error against the exact solver ({} of {} bridges)",
             recs.len(),
             set.len()
         ),
         Axis::log10("V* = V/R₂³"),
         Axis::log10("relative error in the rupture gap D*_rupt"),
     );
-    c.width = 600.0;
+    c.width = 640.0;
     c.legend = LegendPos::Right;
     for name in ["lian", "willett", "mikami"] {
         let pts = recs
