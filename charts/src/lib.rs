@@ -20,10 +20,11 @@
 //! a log axis) is skipped and breaks the line there; it is never drawn at a bogus position.
 //! Nothing panics: unusable ranges fall back to automatic ones, tiny sizes are raised.
 //!
-//! The modules follow the concepts: [`axis`](crate::Axis) ranges, twin-axis alignment and ticks;
-//! [`style`](crate::Style) and markers; legends ([`LegendPos`]); the frame (layout of the plot
-//! area, grid, ticks, titles, clipping); [`XyChart`]; [`CategoryMap`]; [`Figure`]; the SVG
-//! writer's pieces; and output ([`save`], [`to_png`], [`to_pdf`]).
+//! The private modules follow the concepts: `axis` (scales, automatic ranges, twin-axis zero
+//! alignment, ticks and their labels), `style` (line, dash, marker, fill), `legend` (placement,
+//! size, entries), `frame` (layout of the plot area, grid, ticks, titles, clipping), `xy`
+//! ([`XyChart`]), `map` ([`CategoryMap`]), `figure` ([`Figure`]), `svg` (the writer's small
+//! pieces) and `output` ([`save`], [`to_png`], [`to_pdf`]); everything public is re-exported here.
 //!
 //! # Example
 //!

@@ -21,11 +21,7 @@ pub enum Format {
 
 impl Format {
     /// The format a file name asks for, by its extension (`.svg`, `.png`, `.pdf`, any case).
-    /// `-` (standard output) is SVG.
     pub fn from_path(path: &Path) -> Option<Format> {
-        if path.as_os_str() == "-" {
-            return Some(Format::Svg);
-        }
         let ext = path.extension()?.to_str()?.to_ascii_lowercase();
         match ext.as_str() {
             "svg" => Some(Format::Svg),
@@ -112,6 +108,9 @@ pub fn to_pdf(svg: &str) -> io::Result<Vec<u8>> {
 /// [`to_pdf`]), or any I/O error (the temporary file is removed then).
 pub fn save(path: impl AsRef<Path>, svg: &str) -> io::Result<()> {
     let path = path.as_ref();
+    if path.as_os_str() == "-" {
+        return save_svg(path, svg);
+    }
     let bytes = match Format::from_path(path) {
         Some(Format::Svg) => return save_svg(path, svg),
         Some(Format::Png) => to_png(svg, PNG_SCALE)?,

@@ -416,7 +416,7 @@ fn save_picks_the_format_by_extension_and_refuses_others() {
     assert!(!dir.join("a.jpg").exists());
     assert!(to_png("<svg", 1.0).is_err() && to_pdf("not svg").is_err());
     assert_eq!(Format::from_path(Path::new("x.Png")), Some(Format::Png));
-    assert_eq!(Format::from_path(Path::new("-")), Some(Format::Svg));
+    assert_eq!(Format::from_path(Path::new("-")), None, "no extension: callers decide");
     assert_eq!(Format::from_path(Path::new("x")), None);
     std::fs::remove_dir_all(&dir).unwrap();
 }
