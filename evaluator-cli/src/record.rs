@@ -96,7 +96,9 @@ pub fn csv(common: &Meta, curves: &[(String, Meta, &[Point])]) -> String {
             .filter(|(_, v)| !v.is_null())
             .map(|(k, v)| format!("{k}={}", meta_text(v)))
             .collect();
-        let _ = writeln!(s, "# packing {name}: {}", f.join(", "));
+        if !f.is_empty() {
+            let _ = writeln!(s, "# packing {name}: {}", f.join(", "));
+        }
     }
     s += "packing";
     for k in keys() {
