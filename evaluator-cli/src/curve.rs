@@ -111,9 +111,13 @@ pub struct CurveArgs {
     /// is printed on stdout then.
     #[arg(long)]
     out_dir: Option<PathBuf>,
-    /// Draw the retention curve (log suction against Sr, pendular-validity on the right): .svg or .png.
+    /// Draw the retention curve (log suction against Sr, pendular-validity on the right): .svg,
+    /// .png or .pdf.
     #[arg(long)]
     plot: Option<PathBuf>,
+    /// In the plot, Sr on a log axis.
+    #[arg(long)]
+    log_sr: bool,
     /// A measured curve (suction, Sr) to overlay and compare.
     #[arg(long)]
     measured: Option<PathBuf>,
@@ -214,6 +218,7 @@ fn plot(
     path: &Path,
     curves: &[(String, Vec<Point>)],
     meas: Option<&measured::Measured>,
+    o: crate::plot::ChartOptions,
 ) -> Result<(), String> {
     let cs: Vec<(String, &[Point])> =
         curves.iter().map(|(n, p)| (n.clone(), p.as_slice())).collect();
@@ -221,6 +226,7 @@ fn plot(
         "Water retention (pendular bridges)",
         &cs,
         meas.map(|m| ("measured", m)),
+        o,
     );
     crate::plot::save(path, &c)
 }
@@ -293,8 +299,8 @@ fn job(a: &CurveArgs, default_table: Result<PathBuf, String>) -> Result<Job, Fai
         checked("--porosity", n, n > 0.0 && n < 1.0, "in (0, 1)")?;
     }
     if let Some(p) = &a.plot {
-        if !matches!(p.extension().and_then(|e| e.to_str()), Some("svg" | "png")) {
-            return Err(Fail(2, format!("--plot {}: must end in .svg or .png", p.display())));
+        if charts::Format::from_path(p).is_none() {
+            return Err(Fail(2, format!("--plot {}: must end in .svg, .png or .pdf", p.display())));
         }
     }
     let material = Material {
@@ -564,7 +570,8 @@ fn run_inner(a: &CurveArgs, default_table: Result<PathBuf, String>) -> Result<()
                 (stem.map_or(n.clone(), |s| s.to_string_lossy().into_owned()), d.points.clone())
             })
             .collect();
-        plot(p, &curves, job.measured.as_ref()).map_err(|e| Fail(1, e))?;
+        let o = crate::plot::ChartOptions { log_sr: a.log_sr };
+        plot(p, &curves, job.measured.as_ref(), o).map_err(|e| Fail(1, e))?;
         if !a.quiet {
             eprintln!("wrote {}", p.display());
         }
