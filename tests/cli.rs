@@ -152,8 +152,7 @@ fn profile_files_start_and_end_on_the_spheres() {
         assert!((span(|q| q.0) - span(|q| q.1)).abs() < 1.0, "sphere {k} not round");
     }
     let pdf = dir.join("p.pdf");
-    let args =
-        ["profile", "--r", "0.5", "--gap", "0.05", "--theta", "30", "--h", "5", "--out"];
+    let args = ["profile", "--r", "0.5", "--gap", "0.05", "--theta", "30", "--h", "5", "--out"];
     let (code, _, err) = tablegen(&[&args[..], &[pdf.to_str().unwrap()]].concat());
     assert_eq!(code, 0, "{err}");
     assert!(std::fs::read(&pdf).unwrap().starts_with(b"%PDF-"));
