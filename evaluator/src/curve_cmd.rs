@@ -43,6 +43,14 @@ pub enum PathArg {
     Wetting,
 }
 
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ModelArg {
+    /// Pendular bridges only.
+    Pendular,
+    /// The whole curve: the pore network above the pendular range, bridges in drained pores.
+    Full,
+}
+
 #[derive(Args)]
 pub struct CurveArgs {
     /// Packing files (Yade spheres, LIGGGHTS dump, CSV, contact list); several, or a glob.
@@ -111,6 +119,11 @@ pub struct CurveArgs {
     /// Print load and compute times on stderr.
     #[arg(long)]
     timing: bool,
+    /// Retention model (the pendular one unless asked).
+    #[arg(long, value_enum, default_value_t = ModelArg::Pendular)]
+    model: ModelArg,
+    #[command(flatten)]
+    full: crate::full_cmd::FullArgs,
     /// Use the pair-by-pair slab path (the one before the scene-level Chebyshev structure),
     /// for benchmarks and comparisons.
     #[arg(long, hide = true)]
@@ -326,6 +339,22 @@ fn run_inner(a: &CurveArgs, default_table: PathBuf) -> Result<(), Fail> {
         None => None,
     };
     let files = expand(&a.packings)?;
+    if a.model == ModelArg::Full {
+        let c = crate::full_cmd::Common {
+            files: &files,
+            suctions: &suctions,
+            material: m,
+            table: a.table.clone().unwrap_or(default_table),
+            load: load_options(a),
+            drying: a.path == PathArg::Drying,
+            json: a.json,
+            out: a.out.as_deref(),
+            plot: a.plot.as_deref(),
+            measured: meas.as_ref(),
+            timing: a.timing,
+        };
+        return crate::full_cmd::run(&c, &a.full).map_err(|(code, m)| Fail(code, m));
+    }
     let table = if a.direct {
         None
     } else {

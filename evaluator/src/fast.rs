@@ -892,6 +892,86 @@ pub fn curve(
     Ok(out.into_iter().map(|p| p.expect("every suction evaluated")).collect())
 }
 
+/// The bridges of every pair at every suction, from the same scene grid as [`curve`]: what a
+/// caller needs to weigh each bridge on its own (the pore-network hand-off, `crate::full`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PairValues {
+    /// Number of suctions (ascending, as given).
+    pub suctions: usize,
+    /// Bridge volume (m^3) of pair k at suction j at `[k * suctions + j]`, 0 without a bridge.
+    pub volume: Vec<f64>,
+    /// Attractive force (N), same layout.
+    pub force: Vec<f64>,
+}
+
+/// Memory [`pair_values`] needs (bytes; `None` on overflow).
+pub fn pair_values_memory(scene: &Scene, suctions: usize) -> Option<u64> {
+    tablegen::limits::bytes(&[scene.pairs.len(), suctions], 16)
+}
+
+/// Every pair's bridge volume and force at each of `suctions_pa` (ascending), in the pair
+/// order of the scene, on the drying rule (bridges wherever D/R2 <= D*_rupt, the table's
+/// rupture test as in [`curve`]).
+///
+/// # Errors
+/// Suctions not ascending, or a pair the structure cannot answer.
+pub fn pair_values(
+    scene: &Scene,
+    m: &Material,
+    table: &Table,
+    suctions_pa: &[f64],
+) -> Result<PairValues, NotCovered> {
+    use rayon::prelude::*;
+    let ns = suctions_pa.len();
+    let nc = |s: String| NotCovered(s);
+    if ns == 0 || scene.pairs.is_empty() {
+        return Err(nc("nothing to evaluate".into()));
+    }
+    if suctions_pa.windows(2).any(|w| !(w[0] < w[1])) {
+        return Err(nc("pair_values needs ascending suctions".into()));
+    }
+    let ls: Vec<f64> = suctions_pa.iter().map(|s| (s / m.surface_tension).ln()).collect();
+    let (mut r_lo, mut r_hi, mut r2_lo, mut r2_hi) = (1.0f64, 0.0f64, f64::INFINITY, 0.0f64);
+    for q in &scene.pairs {
+        r_lo = r_lo.min(q.r);
+        r_hi = r_hi.max(q.r);
+        r2_lo = r2_lo.min(q.r2);
+        r2_hi = r2_hi.max(q.r2);
+    }
+    let h_lo = (ls[0].exp() * r2_lo).min(1e300);
+    let h_hi = ls[ns - 1].exp() * r2_hi;
+    let grid = SceneGrid::new(table, m.theta_deg, (r_lo, r_hi), (h_lo, h_hi))?;
+    let np = scene.pairs.len();
+    let mut volume = vec![0.0f64; np * ns];
+    let mut force = vec![0.0f64; np * ns];
+    let chunk = chunk_len(np);
+    let res: Result<(), String> = scene
+        .pairs
+        .par_chunks(chunk)
+        .zip(volume.par_chunks_mut(chunk * ns).zip(force.par_chunks_mut(chunk * ns)))
+        .try_for_each(|(pairs, (vo, fo))| {
+            let mut coef = [0.0; STRIDE];
+            let mut xs = vec![0.0; ns];
+            for (k, q) in pairs.iter().enumerate() {
+                let lr = q.r2.ln();
+                for (x, l) in xs.iter_mut().zip(&ls) {
+                    *x = l + lr;
+                }
+                let (n, map) = grid.pair(q.r, q.dstar, &xs, &mut coef)?;
+                let r23 = q.r2 * q.r2 * q.r2;
+                let f0 = 2.0 * std::f64::consts::PI * m.surface_tension * q.r2;
+                for j in 0..n {
+                    let u = map.u(xs[j]);
+                    vo[k * ns + j] = clenshaw(&coef[..K], u).exp() * r23;
+                    fo[k * ns + j] = clenshaw(&coef[K..2 * K], u).exp() * f0;
+                }
+            }
+            Ok(())
+        });
+    res.map_err(nc)?;
+    Ok(PairValues { suctions: ns, volume, force })
+}
+
 /// Grains whose menisci overlap, per sorted suction. Two menisci a, b on a grain, at angle
 /// alpha between their directions, overlap where delta_a + delta_b > alpha; the filling
 /// angles fall with suction, so they overlap on a prefix of the suctions both are bridged at,

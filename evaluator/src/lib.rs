@@ -12,6 +12,7 @@
 #![deny(missing_docs)]
 
 pub mod fast;
+pub mod full;
 pub mod measured;
 pub mod plot;
 pub mod retention;

@@ -16,6 +16,7 @@ macro_rules! println {
 }
 
 mod curve_cmd;
+mod full_cmd;
 mod study_cmd;
 
 use clap::{Parser, Subcommand};

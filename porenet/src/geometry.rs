@@ -175,6 +175,22 @@ pub fn tet_geometry(x: [V3; 4], r: [f64; 4]) -> TetGeometry {
     }
 }
 
+#[derive(Clone, Copy, Debug, Default)]
+struct EdgeGeom {
+    i: usize,
+    j: usize,
+    d: f64,
+    half_lens: f64,
+}
+
+/// The radius-independent part of the MS-P balance.
+struct Prepared {
+    angle: [f64; 3],
+    edges: [EdgeGeom; 3],
+    /// Triangle minus the three sectors plus the half lenses: the void of the section.
+    a_void: f64,
+}
+
 /// A throat in its own plane: three circles (the spheres cut through their centres).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Triangle {
@@ -253,76 +269,82 @@ impl Triangle {
         .unwrap_or(0.0)
     }
 
+    /// What the MS-P balance needs of the triangle whatever the meniscus radius.
+    fn prepared(&self) -> Prepared {
+        let c = self.c;
+        let angle: [f64; 3] = std::array::from_fn(|i| self.angle(i));
+        let mut edges = [EdgeGeom::default(); 3];
+        let mut a_void = self.area();
+        for i in 0..3 {
+            a_void -= 0.5 * self.r[i] * self.r[i] * angle[i];
+        }
+        for (m, (i, j)) in [(0, 1), (1, 2), (2, 0)].into_iter().enumerate() {
+            let e = sub2(c[j], c[i]);
+            let d = norm2(e);
+            let half_lens = 0.5 * lens_area(self.r[i], self.r[j], d);
+            a_void += half_lens;
+            edges[m] = EdgeGeom { i, j, d, half_lens };
+        }
+        Prepared { angle, edges, a_void }
+    }
+
     /// The Mayer–Stowe–Princen balance at meniscus radius `rm` and contact angle `theta`:
     /// A_eff - rm (L_nw + L_ns cos theta), with A_eff the area left to the non-wetting phase
     /// when the wetting phase fills the three corners behind arcs of radius `rm`, L_nw the
     /// length of those arcs, L_ns the length of circle the non-wetting phase touches. `None`
     /// when the corners' menisci meet or leave no non-wetting area (`rm` too large).
     pub fn msp_balance(&self, rm: f64, theta: f64) -> Option<f64> {
-        let (c, r) = (self.c, self.r);
-        let ct = theta.cos();
-        let mut a_eff = self.area();
-        let mut lns = 0.0;
+        self.balance_prepared(&self.prepared(), rm, theta.cos())
+    }
+
+    fn balance_prepared(&self, pr: &Prepared, rm: f64, ct: f64) -> Option<f64> {
+        let r = self.r;
+        let mut a_eff = pr.a_void;
         let mut lnw = 0.0;
         let mut used = [0.0f64; 3]; // angle taken by the corners on each circle
-        for i in 0..3 {
-            a_eff -= 0.5 * r[i] * r[i] * self.angle(i);
-        }
-        for (i, j, k) in [(0, 1, 2), (1, 2, 0), (2, 0, 1)] {
-            let e = sub2(c[j], c[i]);
-            let d = norm2(e);
-            let half_lens = 0.5 * lens_area(r[i], r[j], d);
-            a_eff += half_lens;
-            let ri = (r[i] * r[i] + rm * rm + 2.0 * r[i] * rm * ct).sqrt();
-            let rj = (r[j] * r[j] + rm * rm + 2.0 * r[j] * rm * ct).sqrt();
+        for eg in &pr.edges {
+            let (i, j, d) = (eg.i, eg.j, eg.d);
+            let ri2 = r[i] * r[i] + rm * rm + 2.0 * r[i] * rm * ct;
+            let rj2 = r[j] * r[j] + rm * rm + 2.0 * r[j] * rm * ct;
+            let (ri, rj) = (ri2.sqrt(), rj2.sqrt());
             if ri + rj < d {
                 // The meniscus cannot span this gap: no corner here, the non-wetting phase
                 // reaches the edge between the circles.
                 continue;
             }
-            // Centre of the meniscus circle, on the side of the third vertex.
-            let xa = (d * d + ri * ri - rj * rj) / (2.0 * d);
-            let ya = (ri * ri - xa * xa).max(0.0).sqrt();
-            let u = [e[0] / d, e[1] / d];
-            let mut n = [-u[1], u[0]];
-            if dot2(n, sub2(c[k], c[i])) < 0.0 {
-                n = [-n[0], -n[1]];
-            }
-            let cm = [c[i][0] + xa * u[0] + ya * n[0], c[i][1] + xa * u[1] + ya * n[1]];
+            // Centre of the meniscus circle, on the side of the third vertex, in the edge's
+            // frame (along u from c_i, along n).
+            let xa = (d * d + ri2 - rj2) / (2.0 * d);
+            let ya = (ri2 - xa * xa).max(0.0).sqrt();
             // Angles at c_i (and c_j) from the edge to the centre and from the centre to the
             // contact point.
-            let phi_i = angle2(e, sub2(cm, c[i]));
-            let phi_j = angle2([-e[0], -e[1]], sub2(cm, c[j]));
-            let psi_i =
-                ((r[i] * r[i] + ri * ri - rm * rm) / (2.0 * r[i] * ri)).clamp(-1.0, 1.0).acos();
-            let psi_j =
-                ((r[j] * r[j] + rj * rj - rm * rm) / (2.0 * r[j] * rj)).clamp(-1.0, 1.0).acos();
+            let phi_i = ya.atan2(xa);
+            let phi_j = ya.atan2(d - xa);
+            let psi_i = ((r[i] * r[i] + ri2 - rm * rm) / (2.0 * r[i] * ri)).clamp(-1.0, 1.0).acos();
+            let psi_j = ((r[j] * r[j] + rj2 - rm * rm) / (2.0 * r[j] * rj)).clamp(-1.0, 1.0).acos();
             let (bi, bj) = (phi_i - psi_i, phi_j - psi_j);
             if bi < 0.0 || bj < 0.0 {
                 return None;
             }
             used[i] += bi;
             used[j] += bj;
-            let rot = |ci: [f64; 2], dir: [f64; 2], ang: f64, rad: f64| -> [f64; 2] {
-                // Rotate the unit vector dir by ang towards the third vertex's side.
-                let l = norm2(dir);
-                let (ux, uy) = (dir[0] / l, dir[1] / l);
-                let s = if cross2(dir, n) > 0.0 { 1.0 } else { -1.0 };
-                let (sa, ca) = (s * ang).sin_cos();
-                [ci[0] + rad * (ux * ca - uy * sa), ci[1] + rad * (ux * sa + uy * ca)]
-            };
-            let pi = rot(c[i], e, bi, r[i]);
-            let pj = rot(c[j], [-e[0], -e[1]], bj, r[j]);
+            // Contact points and meniscus centre in the edge frame (c_i at the origin).
+            let (si, ci) = bi.sin_cos();
+            let (sj, cj) = bj.sin_cos();
+            let pi = [r[i] * ci, r[i] * si];
+            let pj = [d - r[j] * cj, r[j] * sj];
+            let cm = [xa, ya];
             let gamma = angle2(sub2(pi, cm), sub2(pj, cm));
-            let quad = 0.5
-                * (cross2(c[i], c[j]) + cross2(c[j], pj) + cross2(pj, pi) + cross2(pi, c[i])).abs();
-            let corner = quad - 0.5 * r[i] * r[i] * bi - 0.5 * r[j] * r[j] * bj + half_lens
+            // Quadrilateral (c_i, c_j, p_j, p_i), convex, counter-clockwise in this frame.
+            let quad = 0.5 * (d * pj[1] + cross2(pj, pi));
+            let corner = quad - 0.5 * r[i] * r[i] * bi - 0.5 * r[j] * r[j] * bj + eg.half_lens
                 - 0.5 * rm * rm * (gamma - gamma.sin());
             a_eff -= corner;
             lnw += rm * gamma;
         }
+        let mut lns = 0.0;
         for i in 0..3 {
-            let free = self.angle(i) - used[i];
+            let free = pr.angle[i] - used[i];
             if free < 0.0 {
                 return None;
             }
@@ -335,28 +357,39 @@ impl Triangle {
     }
 
     /// The MS-P entry radius at contact angle `theta` (radians, [0, pi/2)): the meniscus radius
-    /// where the balance vanishes, by bisection between a radius where the non-wetting area
-    /// wins and one where it does not (or the menisci meet). The entry suction is sigma / r.
+    /// where the balance vanishes, bracketed from the inscribed circle (the balance is positive
+    /// at a small radius, and negative, or the menisci meet, at a large one) and refined by the
+    /// Illinois variant of regula falsi to 1e-13 relative. The entry suction is sigma / r.
     ///
     /// # Errors
-    /// When no bracket is found (a degenerate throat), naming the radius tried.
+    /// When no bracket is found (a degenerate throat), naming the radii.
     pub fn msp_radius(&self, theta: f64) -> Result<f64, String> {
+        let pr = self.prepared();
+        let ct = theta.cos();
+        let f = |rm: f64| self.balance_prepared(&pr, rm, ct).unwrap_or(-1.0);
         let scale = self.r.iter().fold(0.0f64, |a, &b| a.max(b));
-        let f = |rm: f64| self.msp_balance(rm, theta).unwrap_or(-1.0);
-        let mut lo = 1e-9 * scale;
-        if !(f(lo) > 0.0) {
-            return Err(format!(
-                "throat of radii {:?}: no non-wetting area even at meniscus radius {lo:e}",
-                self.r
-            ));
-        }
-        let mut hi = lo;
-        loop {
-            hi *= 1.5;
-            if f(hi) <= 0.0 {
-                break;
+        let rt = self.inscribed_radius();
+        let mut lo = if rt > 0.0 { 0.25 * rt } else { 0.1 * scale };
+        let mut flo = f(lo);
+        let mut k = 0;
+        while !(flo > 0.0) {
+            lo *= 0.5;
+            flo = f(lo);
+            k += 1;
+            if k > 60 {
+                return Err(format!(
+                    "throat of radii {:?}: no non-wetting area even at meniscus radius {lo:e}",
+                    self.r
+                ));
             }
+        }
+        let mut hi = lo.max(rt);
+        let mut fhi = f(hi);
+        while fhi > 0.0 {
             lo = hi;
+            flo = fhi;
+            hi *= 1.5;
+            fhi = f(hi);
             if hi > 1e3 * scale {
                 return Err(format!(
                     "throat of radii {:?}: MS-P balance never changes sign",
@@ -364,15 +397,33 @@ impl Triangle {
                 ));
             }
         }
-        for _ in 0..100 {
-            let mid = 0.5 * (lo + hi);
-            if f(mid) > 0.0 {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-            if hi - lo <= 1e-15 * hi {
+        let mut side = 0;
+        for _ in 0..200 {
+            if hi - lo <= 1e-13 * hi {
                 break;
+            }
+            // Regula falsi, halving the stale end's value (Illinois); bisection when the step
+            // would leave the bracket's inner 98 %.
+            let mut x = (lo * fhi - hi * flo) / (fhi - flo);
+            let w = hi - lo;
+            if !(x > lo + 0.01 * w && x < hi - 0.01 * w) {
+                x = 0.5 * (lo + hi);
+            }
+            let fx = f(x);
+            if fx > 0.0 {
+                lo = x;
+                flo = fx;
+                if side == 1 {
+                    fhi *= 0.5;
+                }
+                side = 1;
+            } else {
+                hi = x;
+                fhi = fx;
+                if side == -1 {
+                    flo *= 0.5;
+                }
+                side = -1;
             }
         }
         Ok(0.5 * (lo + hi))

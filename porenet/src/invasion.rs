@@ -54,6 +54,8 @@ pub struct ImbibeOptions {
     pub air_trapping: bool,
     /// Throats snap off (fill with water) below sigma cos(theta) / r_t, cutting air paths.
     pub snap_off: bool,
+    /// Entry-suction model of the throats (which bound the fill suctions, see [`imbibition`]).
+    pub entry: EntryModel,
 }
 
 /// An imbibition: per pore, the suction below which it is full of water.
@@ -211,21 +213,37 @@ pub fn drainage(net: &Network, o: &DrainOptions) -> Result<Drainage, NetError> {
 /// throat, half its entry suction at theta = 0), which cuts air paths earlier. Snap-off moves
 /// water only through the air it traps: throats hold no volume here.
 ///
+/// A pore's fill suction is also at most the entry suction (at the advancing angle) of each
+/// of its throats: above it, a meniscus in that throat would be pushed into the pore by the
+/// air next door, so the pore cannot stand full. Tetrahedra of one large void (whose shared
+/// facets are nearly as wide as their inscribed spheres) would otherwise fill on wetting at a
+/// suction where they drain on drying; with the bound, each pore's fill suction lies below its
+/// drainage suction whenever the advancing angle is at least the receding one, so the wetting
+/// branch lies below the drying one pore by pore.
+///
 /// # Errors
-/// Bad angles.
+/// Bad angles, or a throat whose entry suction cannot be computed.
 pub fn imbibition(net: &Network, o: &ImbibeOptions) -> Result<Imbibition, NetError> {
     check_angle(o.theta_deg, o.surface_tension)?;
     let ct = o.theta_deg.to_radians().cos();
     let sg = o.surface_tension;
+    let pe: Vec<f64> = net
+        .throats
+        .par_iter()
+        .map(|t| entry_suction(t, o.theta_deg, sg, o.entry))
+        .collect::<Result<_, _>>()
+        .map_err(NetError::Throat)?;
     let mut fill: Vec<f64> = net
         .pores
         .iter()
-        .map(|p| {
-            if p.inscribed_radius > 0.0 {
+        .enumerate()
+        .map(|(k, p)| {
+            let own = if p.inscribed_radius > 0.0 {
                 2.0 * sg * ct / p.inscribed_radius
             } else {
                 f64::INFINITY
-            }
+            };
+            net.throats_of(k).iter().fold(own, |m, &t| m.min(pe[t]))
         })
         .collect();
     let np = net.pores.len();

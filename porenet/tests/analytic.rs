@@ -196,3 +196,45 @@ fn drainage_of_simple_cubic_enters_at_the_square_throat() {
     let r = 1e-4;
     check_drainage(&lattice(&[[0.0; 3]], 2.0 * r, 6, r), msp_regular(4), None, r);
 }
+
+#[test]
+fn imbibition_of_fcc_fills_tetrahedral_then_octahedral_holes() {
+    // Inscribed spheres: sqrt(6)/2 - 1 in the tetrahedral holes, sqrt(2) - 1 in the octahedral
+    // ones (each split into four tetrahedra sharing its centre); two tetrahedral holes and one
+    // octahedral hole per sphere. The tetrahedral holes fill at 2 sigma / r_ins (below their
+    // triangle throats' entry); the octahedral ones at the entry suction of their square
+    // sections (MS-P of four touching circles), which is below 2 sigma / r_ins there: the fill
+    // suction is bounded by the pore's throats.
+    let r = 1e-4;
+    let a = 2.0 * 2f64.sqrt() * r;
+    let fcc = [[0.0, 0.0, 0.0], [0.5, 0.5, 0.0], [0.5, 0.0, 0.5], [0.0, 0.5, 0.5]];
+    let p = lattice(&fcc, a, 5, r);
+    let net = Network::build(&p, 0).unwrap();
+    let sigma = 0.0728;
+    let st = 2.0 * sigma / ((6f64.sqrt() / 2.0 - 1.0) * r);
+    let so_own = 2.0 * sigma / ((2f64.sqrt() - 1.0) * r);
+    let so = sigma / (msp_regular(4) * r);
+    assert!(so < so_own && st < sigma / (msp_regular(3) * r));
+    let o = porenet::ImbibeOptions {
+        theta_deg: 0.0,
+        surface_tension: sigma,
+        air_trapping: false,
+        snap_off: false,
+        entry: EntryModel::Msp,
+    };
+    let w = porenet::imbibition(&net, &o).unwrap();
+    let n = p.spheres().len();
+    let near = |s: f64, e: f64| (s - e).abs() < 1e-9 * e;
+    let nt = w.fill_suction.iter().filter(|s| near(**s, st)).count();
+    let no = w.fill_suction.iter().filter(|s| near(**s, so)).count();
+    println!("{nt} tetrahedral pores fill at {st:.1} Pa, {no} octahedral ones at {so:.1} Pa");
+    assert_eq!((nt, no), (2 * n, 4 * n));
+    // With trapped air and snap-off: some air stays, never more pores fill.
+    let o2 = porenet::ImbibeOptions { air_trapping: true, snap_off: true, ..o };
+    let w2 = porenet::imbibition(&net, &o2).unwrap();
+    println!("trapped {} snapped {}", w2.trapped, w2.snapped);
+    assert!(w2.trapped > 0 && w2.trapped < net.pores.len());
+    for (a, b) in w.fill_suction.iter().zip(&w2.fill_suction) {
+        assert!(b == a || *b == 0.0);
+    }
+}

@@ -1,0 +1,302 @@
+//! `evaluator curve --model full`: the thin glue between the CLI and `evaluator::full`.
+
+use charts::{Axis, LegendPos, Marker, Series, Style, XyChart};
+use clap::{Args, ValueEnum};
+use evaluator::full::{self, Branch, FullCurve, FullOptions};
+use evaluator::measured::{self, Measured};
+use evaluator::retention::{Material, Scene, WaterPath};
+use packing::{Input, LoadOptions};
+use porenet::{EntryModel, Network};
+use serde_json::{json, Value};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+use tablegen::table::Table;
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum AxisArg {
+    X,
+    Y,
+    Z,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum EntryArg {
+    /// Mayer–Stowe–Princen on the throat's three circles.
+    Msp,
+    /// 2 sigma cos(theta) / r_t, the throat's inscribed circle as a tube.
+    Inscribed,
+}
+
+/// Options of `--model full`.
+#[derive(Args)]
+pub struct FullArgs {
+    /// --model full: advancing contact angle (degrees) of the wetting branch (default: --theta,
+    /// which is the receding angle of the drying branch).
+    #[arg(long)]
+    theta_advancing: Option<f64>,
+    /// --model full: the axis cut open: air at its coordinate 0, a water-only plate behind.
+    #[arg(long, value_enum, default_value_t = AxisArg::Z)]
+    inlet_axis: AxisArg,
+    /// --model full: no trapping (water on drying, air on wetting escape through films).
+    #[arg(long)]
+    no_trapping: bool,
+    /// --model full: no snap-off of throats on wetting.
+    #[arg(long)]
+    no_snap_off: bool,
+    /// --model full: throat entry model on drying.
+    #[arg(long, value_enum, default_value_t = EntryArg::Msp)]
+    entry: EntryArg,
+}
+
+/// What `curve` already parsed and checked.
+pub struct Common<'a> {
+    pub files: &'a [PathBuf],
+    pub suctions: &'a [f64],
+    pub material: Material,
+    pub table: PathBuf,
+    pub load: LoadOptions,
+    pub drying: bool,
+    pub json: bool,
+    pub out: Option<&'a Path>,
+    pub plot: Option<&'a Path>,
+    pub measured: Option<&'a Measured>,
+    pub timing: bool,
+}
+
+type Fail = (u8, String);
+
+fn csv(c: &FullCurve) -> String {
+    let mut s = String::from(
+        "suction_pa,bridges,bridges_per_grain,water_volume_m3,saturation,water_content_volumetric,\
+         water_content_gravimetric,merged_fraction,capillary_stress_mean_pa,capillary_stress_deviator_pa,\
+         pendular_saturation,saturated_pore_fraction\n",
+    );
+    let o = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.8e}"));
+    for f in &c.points {
+        let p = &f.point;
+        let _ = writeln!(
+            s,
+            "{:.6e},{},{:.6},{:.8e},{:.8e},{:.8e},{:.8e},{},{},{},{:.8e},{:.8e}",
+            p.suction_pa,
+            p.bridges,
+            p.bridges_per_grain,
+            p.water_volume,
+            p.saturation,
+            p.water_content_volumetric,
+            p.water_content_gravimetric,
+            o(p.merged_fraction),
+            o(p.capillary_stress_mean),
+            o(p.capillary_stress_deviator),
+            f.pendular_saturation,
+            f.saturated_pore_fraction,
+        );
+    }
+    s
+}
+
+fn branch_json(c: &FullCurve) -> Value {
+    json!({
+        "path": if c.branch == Branch::Drying { "drying" } else { "wetting" },
+        "air_entry_suction_pa": c.air_entry_suction,
+        "trapped_pores": c.trapped_pores,
+        "network_void_over_packing_void": c.void_ratio,
+        "points": c.points.iter().map(|f| {
+            let p = &f.point;
+            json!({
+                "suction_pa": p.suction_pa,
+                "bridges": p.bridges,
+                "bridges_per_grain": p.bridges_per_grain,
+                "water_volume": p.water_volume,
+                "saturation": p.saturation,
+                "water_content_volumetric": p.water_content_volumetric,
+                "water_content_gravimetric": p.water_content_gravimetric,
+                "merged_fraction": p.merged_fraction,
+                "capillary_stress_mean": p.capillary_stress_mean,
+                "capillary_stress_deviator": p.capillary_stress_deviator,
+                "capillary_stress_tensor": p.stress,
+                "pendular_saturation": f.pendular_saturation,
+                "saturated_pore_fraction": f.saturated_pore_fraction,
+            })
+        }).collect::<Vec<_>>(),
+    })
+}
+
+/// Both branches of one packing (the drying one at the receding angle, the wetting one at the
+/// advancing angle), each with its own table slice.
+pub fn both(
+    p: &packing::Packing,
+    net: &Network,
+    m: &Material,
+    theta_a: f64,
+    table: &Table,
+    suctions: &[f64],
+    o: &FullOptions,
+) -> Result<(FullCurve, FullCurve), Fail> {
+    let s_min = suctions.iter().copied().fold(f64::INFINITY, f64::min);
+    let mut out = Vec::new();
+    for (branch, th) in [(Branch::Drying, m.theta_deg), (Branch::Wetting, theta_a)] {
+        let mb = Material { theta_deg: th, ..*m };
+        let t = table.slice_theta(th).map_err(|e| (3, format!("table at {th} degrees: {e}")))?;
+        let sc =
+            Scene::for_curve(p, &mb, Some(&t), s_min, WaterPath::Drying).map_err(|e| (4, e))?;
+        out.push(full::curve(p, net, &sc, &mb, &t, suctions, branch, o).map_err(|e| (1, e))?);
+    }
+    let w = out.pop().expect("two");
+    Ok((out.pop().expect("two"), w))
+}
+
+pub fn run(c: &Common<'_>, a: &FullArgs) -> Result<(), Fail> {
+    let t0 = Instant::now();
+    if c.files.len() != 1 {
+        return Err((2, "--model full takes one packing".into()));
+    }
+    let theta_a = a.theta_advancing.unwrap_or(c.material.theta_deg);
+    if !(0.0..90.0).contains(&theta_a) {
+        return Err((2, format!("--theta-advancing {theta_a} must be in [0, 90) degrees")));
+    }
+    if theta_a < c.material.theta_deg {
+        return Err((
+            2,
+            format!(
+                "--theta-advancing {theta_a} is below the receding angle --theta {}",
+                c.material.theta_deg
+            ),
+        ));
+    }
+    let f = &c.files[0];
+    let p = match Input::load(f, &c.load).map_err(|e| (4, e.to_string()))? {
+        Input::Packing(p) => p,
+        Input::Contacts(_) => {
+            return Err((
+                4,
+                format!("{}: --model full needs grain positions, not a contact list", f.display()),
+            ))
+        }
+    };
+    let table = Table::load_complete(&c.table).map_err(|e| (3, e.to_string()))?;
+    let axis = match a.inlet_axis {
+        AxisArg::X => 0,
+        AxisArg::Y => 1,
+        AxisArg::Z => 2,
+    };
+    let o = FullOptions {
+        axis,
+        trapping: !a.no_trapping,
+        snap_off: !a.no_snap_off,
+        entry: match a.entry {
+            EntryArg::Msp => EntryModel::Msp,
+            EntryArg::Inscribed => EntryModel::Inscribed,
+        },
+    };
+    let t1 = Instant::now();
+    let net = Network::build(&p, axis).map_err(|e| (4, format!("{}: {e}", f.display())))?;
+    let t2 = Instant::now();
+    let (dry, wet) = both(&p, &net, &c.material, theta_a, &table, c.suctions, &o)?;
+    let t3 = Instant::now();
+    for cv in [&dry, &wet] {
+        if let Some(bad) = cv.points.iter().find_map(|q| q.point.non_finite()) {
+            return Err((
+                1,
+                format!("{}: the full curve has a non-finite {bad}: not printed", f.display()),
+            ));
+        }
+    }
+    if c.timing {
+        eprintln!(
+            "timing: {}: {} grains, {} pores, {} throats: load {:.1} ms, network {:.1} ms, both branches {:.1} ms",
+            f.display(),
+            p.spheres().len(),
+            net.pores.len(),
+            net.throats.len(),
+            (t1 - t0).as_secs_f64() * 1e3,
+            (t2 - t1).as_secs_f64() * 1e3,
+            (t3 - t2).as_secs_f64() * 1e3
+        );
+    }
+    let chosen = if c.drying { &dry } else { &wet };
+    let mut cmp = Value::Null;
+    if let Some(mm) = c.measured {
+        let mut o = serde_json::Map::new();
+        for cv in [&dry, &wet] {
+            let pts: Vec<(f64, f64)> =
+                cv.points.iter().map(|q| (q.point.suction_pa, q.point.saturation)).collect();
+            let name = if cv.branch == Branch::Drying { "drying" } else { "wetting" };
+            if let Some((n, rms, max)) = measured::compare(&pts, mm) {
+                eprintln!(
+                    "measured vs {} ({name} branch): {n} points in range, RMS error in Sr {rms:.4}, max {max:.4}",
+                    f.display()
+                );
+                o.insert(
+                    name.into(),
+                    json!({"points": n, "rms_saturation_error": rms, "max_saturation_error": max}),
+                );
+            }
+        }
+        cmp = Value::Object(o);
+    }
+    let text = if c.json {
+        let v = json!({
+            "packing": f.display().to_string(),
+            "model": "full",
+            "grains": p.spheres().len(),
+            "theta_receding_deg": c.material.theta_deg,
+            "theta_advancing_deg": theta_a,
+            "surface_tension": c.material.surface_tension,
+            "trapping": o.trapping,
+            "snap_off": o.snap_off,
+            "network": full::network_summary(&net),
+            "path": if c.drying { "drying" } else { "wetting" },
+            "air_entry_suction_pa": dry.air_entry_suction,
+            "measured_comparison": cmp,
+            "branch": branch_json(chosen),
+            "other_branch": branch_json(if c.drying { &wet } else { &dry }),
+        });
+        format!("{v}\n")
+    } else {
+        csv(chosen)
+    };
+    match c.out {
+        Some(path) => {
+            charts::save_svg(path, &text).map_err(|e| (1, format!("{}: {e}", path.display())))?
+        }
+        None => charts::output::print(&text),
+    }
+    if let Some(path) = c.plot {
+        let stem = f.file_stem().map_or("packing".into(), |s| s.to_string_lossy().into_owned());
+        let ch = chart(&format!("Whole retention curve: {stem}"), &dry, &wet, c.measured);
+        evaluator::plot::save(path, &ch).map_err(|e| (1, e))?;
+        eprintln!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+/// Both branches, the pendular model on each, and the measured curve.
+pub fn chart(title: &str, dry: &FullCurve, wet: &FullCurve, meas: Option<&Measured>) -> XyChart {
+    let mut c =
+        XyChart::new(title, Axis::log10("suction (kPa)"), Axis::linear("degree of saturation Sr"));
+    c.legend = LegendPos::TopRight;
+    c.width = 760.0;
+    let pal = charts::PALETTE;
+    for (k, (name, cv)) in
+        [("drying (pore network + bridges)", dry), ("wetting (pore network + bridges)", wet)]
+            .into_iter()
+            .enumerate()
+    {
+        let sr = cv.points.iter().map(|q| (q.point.suction_pa / 1e3, q.point.saturation)).collect();
+        c.series
+            .push(Series::new(name, sr).style(Style::line_markers(Marker::Circle).color(pal[k])));
+        let pe =
+            cv.points.iter().map(|q| (q.point.suction_pa / 1e3, q.pendular_saturation)).collect();
+        let label = if k == 0 { "pendular bridges only (dashed)" } else { "" };
+        c.series.push(Series::new(label, pe).style(Style::line().dashed().color(pal[k])));
+    }
+    if let Some(m) = meas {
+        let pts = m.iter().filter(|p| p.0 > 0.0).map(|p| (p.0 / 1e3, p.1)).collect();
+        c.series.push(
+            Series::new("measured", pts)
+                .style(Style::markers(Marker::Square).open().color("#000000")),
+        );
+    }
+    c
+}
