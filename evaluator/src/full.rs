@@ -39,8 +39,11 @@ pub enum Branch {
 pub struct FullOptions {
     /// Axis cut open: air at its coordinate 0, a water-only plate behind (0, 1, 2).
     pub axis: usize,
-    /// Trapping of water on drying and of air on wetting (false: both escape through films).
-    pub trapping: bool,
+    /// Water cut off from the outlet stays on drying (false: it drains through films, the
+    /// default: sands reach their pendular tail).
+    pub water_trapping: bool,
+    /// Air cut off from the inlet stays on wetting (the default; false: it escapes).
+    pub air_trapping: bool,
     /// Snap-off of throats on wetting.
     pub snap_off: bool,
     /// Throat entry model on drying.
@@ -49,7 +52,13 @@ pub struct FullOptions {
 
 impl Default for FullOptions {
     fn default() -> Self {
-        FullOptions { axis: 2, trapping: true, snap_off: true, entry: EntryModel::Msp }
+        FullOptions {
+            axis: 2,
+            water_trapping: false,
+            air_trapping: true,
+            snap_off: true,
+            entry: EntryModel::Msp,
+        }
     }
 }
 
@@ -167,7 +176,7 @@ pub fn curve(
                 &DrainOptions {
                     theta_deg: m.theta_deg,
                     surface_tension: m.surface_tension,
-                    trapping: o.trapping,
+                    trapping: o.water_trapping,
                     entry: o.entry,
                 },
             )
@@ -180,7 +189,7 @@ pub fn curve(
                 &ImbibeOptions {
                     theta_deg: m.theta_deg,
                     surface_tension: m.surface_tension,
-                    air_trapping: o.trapping,
+                    air_trapping: o.air_trapping,
                     snap_off: o.snap_off,
                     entry: o.entry,
                 },
@@ -283,4 +292,91 @@ pub fn curve(
         trapped_pores: trapped,
         void_ratio: net.void_volume / vv,
     })
+}
+
+/// The main drying path of a measured curve (its first run of rising suction) and the wetting
+/// path after it (the next run of falling suction); scanning paths after those are left out.
+pub fn measured_branches(m: &crate::measured::Measured) -> (Vec<(f64, f64)>, Vec<(f64, f64)>) {
+    let mut k = 1;
+    while k < m.len() && m[k].0 >= m[k - 1].0 {
+        k += 1;
+    }
+    let dry = m[..k].to_vec();
+    let mut e = k;
+    while e < m.len() && m[e].0 <= m[e - 1].0 {
+        e += 1;
+    }
+    // The wetting path starts at the drying path's last point.
+    let wet = if k < m.len() { m[k - 1..e].to_vec() } else { Vec::new() };
+    (dry, wet)
+}
+
+/// The suction (Pa) at which a curve (suction, Sr), taken in rising suction, first falls to
+/// `level`, linear in log suction between points; `None` when it never does.
+pub fn suction_at(curve: &[(f64, f64)], level: f64) -> Option<f64> {
+    let mut c: Vec<(f64, f64)> = curve.iter().copied().filter(|p| p.0 > 0.0).collect();
+    c.sort_by(|a, b| a.0.total_cmp(&b.0));
+    c.windows(2).find(|w| w[0].1 > level && w[1].1 <= level).map(|w| {
+        let t = (w[0].1 - level) / (w[0].1 - w[1].1);
+        (w[0].0.ln() + t * (w[1].0.ln() - w[0].0.ln())).exp()
+    })
+}
+
+/// Both computed branches against a measured curve's drying and wetting paths: RMS and max
+/// error in Sr per branch (at the measured points inside the computed range), the suction at
+/// Sr = 0.9 on drying (an air-entry measure that both a curve and data have), and the largest
+/// gap between the branches at the measured wetting points.
+pub fn compare_measured(
+    dry: &FullCurve,
+    wet: &FullCurve,
+    m: &crate::measured::Measured,
+) -> serde_json::Value {
+    use crate::measured::{compare, interpolate};
+    let (md, mw) = measured_branches(m);
+    let pts = |c: &FullCurve| -> Vec<(f64, f64)> {
+        c.points.iter().map(|q| (q.point.suction_pa, q.point.saturation)).collect()
+    };
+    let (cd, cw) = (pts(dry), pts(wet));
+    let one = |c: &[(f64, f64)], m: &Vec<(f64, f64)>| {
+        compare(c, m).map(|(n, rms, max)| serde_json::json!({"points": n, "rms_saturation_error": rms, "max_saturation_error": max}))
+    };
+    let gap = |d: &[(f64, f64)], w: &[(f64, f64)]| -> Option<f64> {
+        mw.iter()
+            .filter_map(|&(s, _)| Some(interpolate(d, s)? - interpolate(w, s)?))
+            .fold(None, |a: Option<f64>, g| Some(a.map_or(g, |a| a.max(g))))
+    };
+    serde_json::json!({
+        "drying": one(&cd, &md),
+        "wetting": one(&cw, &mw),
+        "suction_at_sr_0.9_drying_pa": {"computed": suction_at(&cd, 0.9), "measured": suction_at(&md, 0.9)},
+        "largest_branch_gap_sr": {"computed": gap(&cd, &cw), "measured": gap(&md, &mw)},
+    })
+}
+
+/// Both branches of one packing: drying at `m.theta_deg` (receding), wetting at `theta_a`
+/// (advancing), each with the table sliced at its angle and the packing's pairs on the drying
+/// rule from the smallest suction.
+///
+/// # Errors
+/// (exit code, message): 3 the table has no such angle, 4 the packing's pairs, 1 the curve.
+pub fn both(
+    p: &Packing,
+    net: &Network,
+    m: &Material,
+    theta_a: f64,
+    table: &Table,
+    suctions: &[f64],
+    o: &FullOptions,
+) -> Result<(FullCurve, FullCurve), (u8, String)> {
+    let s_min = suctions.iter().copied().fold(f64::INFINITY, f64::min);
+    let mut out = Vec::new();
+    for (branch, th) in [(Branch::Drying, m.theta_deg), (Branch::Wetting, theta_a)] {
+        let mb = Material { theta_deg: th, ..*m };
+        let t = table.slice_theta(th).map_err(|e| (3, format!("table at {th} degrees: {e}")))?;
+        let sc =
+            Scene::for_curve(p, &mb, Some(&t), s_min, WaterPath::Drying).map_err(|e| (4, e))?;
+        out.push(curve(p, net, &sc, &mb, &t, suctions, branch, o).map_err(|e| (1, e))?);
+    }
+    let w = out.pop().expect("two branches");
+    Ok((out.pop().expect("two branches"), w))
 }

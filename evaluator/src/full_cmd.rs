@@ -3,8 +3,8 @@
 use charts::{Axis, LegendPos, Marker, Series, Style, XyChart};
 use clap::{Args, ValueEnum};
 use evaluator::full::{self, Branch, FullCurve, FullOptions};
-use evaluator::measured::{self, Measured};
-use evaluator::retention::{Material, Scene, WaterPath};
+use evaluator::measured::Measured;
+use evaluator::retention::Material;
 use packing::{Input, LoadOptions};
 use porenet::{EntryModel, Network};
 use serde_json::{json, Value};
@@ -38,9 +38,13 @@ pub struct FullArgs {
     /// --model full: the axis cut open: air at its coordinate 0, a water-only plate behind.
     #[arg(long, value_enum, default_value_t = AxisArg::Z)]
     inlet_axis: AxisArg,
-    /// --model full: no trapping (water on drying, air on wetting escape through films).
+    /// --model full: water cut off from the outlet stays on drying (by default it drains
+    /// through films).
     #[arg(long)]
-    no_trapping: bool,
+    trap_water: bool,
+    /// --model full: air cut off from the inlet escapes on wetting (by default it stays).
+    #[arg(long)]
+    no_trap_air: bool,
     /// --model full: no snap-off of throats on wetting.
     #[arg(long)]
     no_snap_off: bool,
@@ -122,30 +126,6 @@ fn branch_json(c: &FullCurve) -> Value {
     })
 }
 
-/// Both branches of one packing (the drying one at the receding angle, the wetting one at the
-/// advancing angle), each with its own table slice.
-pub fn both(
-    p: &packing::Packing,
-    net: &Network,
-    m: &Material,
-    theta_a: f64,
-    table: &Table,
-    suctions: &[f64],
-    o: &FullOptions,
-) -> Result<(FullCurve, FullCurve), Fail> {
-    let s_min = suctions.iter().copied().fold(f64::INFINITY, f64::min);
-    let mut out = Vec::new();
-    for (branch, th) in [(Branch::Drying, m.theta_deg), (Branch::Wetting, theta_a)] {
-        let mb = Material { theta_deg: th, ..*m };
-        let t = table.slice_theta(th).map_err(|e| (3, format!("table at {th} degrees: {e}")))?;
-        let sc =
-            Scene::for_curve(p, &mb, Some(&t), s_min, WaterPath::Drying).map_err(|e| (4, e))?;
-        out.push(full::curve(p, net, &sc, &mb, &t, suctions, branch, o).map_err(|e| (1, e))?);
-    }
-    let w = out.pop().expect("two");
-    Ok((out.pop().expect("two"), w))
-}
-
 pub fn run(c: &Common<'_>, a: &FullArgs) -> Result<(), Fail> {
     let t0 = Instant::now();
     if c.files.len() != 1 {
@@ -182,7 +162,8 @@ pub fn run(c: &Common<'_>, a: &FullArgs) -> Result<(), Fail> {
     };
     let o = FullOptions {
         axis,
-        trapping: !a.no_trapping,
+        water_trapping: a.trap_water,
+        air_trapping: !a.no_trap_air,
         snap_off: !a.no_snap_off,
         entry: match a.entry {
             EntryArg::Msp => EntryModel::Msp,
@@ -192,7 +173,7 @@ pub fn run(c: &Common<'_>, a: &FullArgs) -> Result<(), Fail> {
     let t1 = Instant::now();
     let net = Network::build(&p, axis).map_err(|e| (4, format!("{}: {e}", f.display())))?;
     let t2 = Instant::now();
-    let (dry, wet) = both(&p, &net, &c.material, theta_a, &table, c.suctions, &o)?;
+    let (dry, wet) = full::both(&p, &net, &c.material, theta_a, &table, c.suctions, &o)?;
     let t3 = Instant::now();
     for cv in [&dry, &wet] {
         if let Some(bad) = cv.points.iter().find_map(|q| q.point.non_finite()) {
@@ -215,25 +196,9 @@ pub fn run(c: &Common<'_>, a: &FullArgs) -> Result<(), Fail> {
         );
     }
     let chosen = if c.drying { &dry } else { &wet };
-    let mut cmp = Value::Null;
-    if let Some(mm) = c.measured {
-        let mut o = serde_json::Map::new();
-        for cv in [&dry, &wet] {
-            let pts: Vec<(f64, f64)> =
-                cv.points.iter().map(|q| (q.point.suction_pa, q.point.saturation)).collect();
-            let name = if cv.branch == Branch::Drying { "drying" } else { "wetting" };
-            if let Some((n, rms, max)) = measured::compare(&pts, mm) {
-                eprintln!(
-                    "measured vs {} ({name} branch): {n} points in range, RMS error in Sr {rms:.4}, max {max:.4}",
-                    f.display()
-                );
-                o.insert(
-                    name.into(),
-                    json!({"points": n, "rms_saturation_error": rms, "max_saturation_error": max}),
-                );
-            }
-        }
-        cmp = Value::Object(o);
+    let cmp = c.measured.map(|mm| full::compare_measured(&dry, &wet, mm)).unwrap_or(Value::Null);
+    if !cmp.is_null() {
+        eprintln!("measured vs {}: {cmp}", f.display());
     }
     let text = if c.json {
         let v = json!({
@@ -243,7 +208,8 @@ pub fn run(c: &Common<'_>, a: &FullArgs) -> Result<(), Fail> {
             "theta_receding_deg": c.material.theta_deg,
             "theta_advancing_deg": theta_a,
             "surface_tension": c.material.surface_tension,
-            "trapping": o.trapping,
+            "water_trapping": o.water_trapping,
+            "air_trapping": o.air_trapping,
             "snap_off": o.snap_off,
             "network": full::network_summary(&net),
             "path": if c.drying { "drying" } else { "wetting" },

@@ -50,7 +50,11 @@ fn branches_are_monotone_drying_above_wetting_and_join_the_pendular_tail() {
     let net = Network::build(&p, 2).unwrap();
     let s = suctions(300.0, 3e5, 60);
     for trapping in [true, false] {
-        let o = FullOptions { trapping, ..FullOptions::default() };
+        let o = FullOptions {
+            water_trapping: trapping,
+            air_trapping: trapping,
+            ..FullOptions::default()
+        };
         let dry = branch(&p, &net, 0.0, &s, Branch::Drying, &o);
         let wet = branch(&p, &net, 0.0, &s, Branch::Wetting, &o);
         let ae = dry.air_entry_suction.unwrap();
@@ -124,7 +128,7 @@ fn contact_angle_hysteresis_alone_separates_the_branches_and_lowers_the_entry() 
     let p = Packing::load(data("packings/mono-2000.spheres"), &LoadOptions::default()).unwrap();
     let net = Network::build(&p, 0).unwrap();
     let s = suctions(300.0, 3e4, 30);
-    let o = FullOptions { trapping: false, ..FullOptions::default() };
+    let o = FullOptions { water_trapping: false, air_trapping: false, ..FullOptions::default() };
     let d0 = branch(&p, &net, 0.0, &s, Branch::Drying, &o);
     let d30 = branch(&p, &net, 30.0, &s, Branch::Drying, &o);
     let w0 = branch(&p, &net, 0.0, &s, Branch::Wetting, &o);
