@@ -359,7 +359,7 @@ impl Triangle {
     /// The MS-P entry radius at contact angle `theta` (radians, [0, pi/2)): the meniscus radius
     /// where the balance vanishes, bracketed from the inscribed circle (the balance is positive
     /// at a small radius, and negative, or the menisci meet, at a large one) and refined by the
-    /// Illinois variant of regula falsi to 1e-13 relative. The entry suction is sigma / r.
+    /// Illinois variant of regula falsi to 1e-10 relative. The entry suction is sigma / r.
     ///
     /// # Errors
     /// When no bracket is found (a degenerate throat), naming the radii.
@@ -369,7 +369,7 @@ impl Triangle {
         let f = |rm: f64| self.balance_prepared(&pr, rm, ct).unwrap_or(-1.0);
         let scale = self.r.iter().fold(0.0f64, |a, &b| a.max(b));
         let rt = self.inscribed_radius();
-        let mut lo = if rt > 0.0 { 0.25 * rt } else { 0.1 * scale };
+        let mut lo = if rt > 0.0 { 0.4 * rt } else { 0.1 * scale };
         let mut flo = f(lo);
         let mut k = 0;
         while !(flo > 0.0) {
@@ -383,7 +383,7 @@ impl Triangle {
                 ));
             }
         }
-        let mut hi = lo.max(rt);
+        let mut hi = lo.max(0.8 * rt);
         let mut fhi = f(hi);
         while fhi > 0.0 {
             lo = hi;
@@ -397,19 +397,50 @@ impl Triangle {
                 ));
             }
         }
+        // Where the menisci meet (no balance), bisect until the far end is a genuine negative
+        // balance: the balance is continuous where it exists, so regula falsi then converges
+        // fast. If the balance stays positive up to where the menisci meet, that boundary is
+        // the entry radius (the non-wetting region closes there).
+        if self.balance_prepared(&pr, hi, ct).is_none() {
+            let mut found = false;
+            for _ in 0..60 {
+                let mid = 0.5 * (lo + hi);
+                match self.balance_prepared(&pr, mid, ct) {
+                    Some(v) if v <= 0.0 => {
+                        hi = mid;
+                        fhi = v;
+                        found = true;
+                        break;
+                    }
+                    Some(v) => {
+                        lo = mid;
+                        flo = v;
+                    }
+                    None => hi = mid,
+                }
+                if hi - lo <= 1e-11 * hi {
+                    break;
+                }
+            }
+            if !found {
+                return Ok(0.5 * (lo + hi));
+            }
+        }
         let mut side = 0;
-        for _ in 0..200 {
-            if hi - lo <= 1e-13 * hi {
+        for _ in 0..100 {
+            if hi - lo <= 1e-10 * hi || flo == 0.0 {
                 break;
             }
-            // Regula falsi, halving the stale end's value (Illinois); bisection when the step
-            // would leave the bracket's inner 98 %.
+            // Regula falsi, halving the stale end's value (Illinois); bisection if the step
+            // leaves the bracket (rounding).
             let mut x = (lo * fhi - hi * flo) / (fhi - flo);
-            let w = hi - lo;
-            if !(x > lo + 0.01 * w && x < hi - 0.01 * w) {
+            if !(x > lo && x < hi) {
                 x = 0.5 * (lo + hi);
             }
             let fx = f(x);
+            if fx == 0.0 {
+                return Ok(x);
+            }
             if fx > 0.0 {
                 lo = x;
                 flo = fx;
