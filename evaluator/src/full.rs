@@ -160,6 +160,25 @@ pub fn curve(
     branch: Branch,
     o: &FullOptions,
 ) -> Result<FullCurve, String> {
+    let pe = porenet::throat_entries(net, m.theta_deg, m.surface_tension, o.entry)
+        .map_err(|e| e.to_string())?;
+    curve_with(p, net, scene, m, table, suctions_pa, branch, o, pe)
+}
+
+/// [`curve`] with the throats' entry suctions at the branch's angle given
+/// (`porenet::throat_entries`).
+#[allow(clippy::too_many_arguments)]
+fn curve_with(
+    p: &Packing,
+    net: &Network,
+    scene: &Scene,
+    m: &Material,
+    table: &Table,
+    suctions_pa: &[f64],
+    branch: Branch,
+    o: &FullOptions,
+    pe: Vec<f64>,
+) -> Result<FullCurve, String> {
     let ns = suctions_pa.len();
     let mut order: Vec<usize> = (0..ns).collect();
     order.sort_by(|&a, &b| suctions_pa[a].total_cmp(&suctions_pa[b]));
@@ -171,7 +190,7 @@ pub fn curve(
     // Per pore: water below this suction.
     let (limit, trapped, air_entry): (Vec<f64>, usize, Option<f64>) = match branch {
         Branch::Drying => {
-            let d = porenet::drainage(
+            let d = porenet::drainage_with(
                 net,
                 &DrainOptions {
                     theta_deg: m.theta_deg,
@@ -179,12 +198,13 @@ pub fn curve(
                     trapping: o.water_trapping,
                     entry: o.entry,
                 },
+                pe,
             )
             .map_err(|e| e.to_string())?;
             (d.drain_suction, d.trapped, d.breakthrough)
         }
         Branch::Wetting => {
-            let w = porenet::imbibition(
+            let w = porenet::imbibition_with(
                 net,
                 &ImbibeOptions {
                     theta_deg: m.theta_deg,
@@ -193,6 +213,7 @@ pub fn curve(
                     snap_off: o.snap_off,
                     entry: o.entry,
                 },
+                &pe,
             )
             .map_err(|e| e.to_string())?;
             (w.fill_suction, w.trapped, None)

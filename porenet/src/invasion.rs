@@ -136,12 +136,41 @@ fn check_angle(theta: f64, sigma: f64) -> Result<(), NetError> {
 /// A throat whose entry suction cannot be computed, or bad angles.
 pub fn drainage(net: &Network, o: &DrainOptions) -> Result<Drainage, NetError> {
     check_angle(o.theta_deg, o.surface_tension)?;
-    let pe: Vec<f64> = net
-        .throats
+    let pe = throat_entries(net, o.theta_deg, o.surface_tension, o.entry)?;
+    drainage_with(net, o, pe)
+}
+
+/// The entry suction of every throat (Pa), in parallel (same values for any thread count).
+///
+/// # Errors
+/// The first throat whose entry suction cannot be computed.
+pub fn throat_entries(
+    net: &Network,
+    theta_deg: f64,
+    sigma: f64,
+    m: EntryModel,
+) -> Result<Vec<f64>, NetError> {
+    check_angle(theta_deg, sigma)?;
+    net.throats
         .par_iter()
-        .map(|t| entry_suction(t, o.theta_deg, o.surface_tension, o.entry))
+        .map(|t| entry_suction(t, theta_deg, sigma, m))
         .collect::<Result<_, _>>()
-        .map_err(NetError::Throat)?;
+        .map_err(NetError::Throat)
+}
+
+/// [`drainage`] with the throats' entry suctions given ([`throat_entries`] at the options'
+/// angle and model).
+///
+/// # Errors
+/// Entries of the wrong length.
+pub fn drainage_with(net: &Network, o: &DrainOptions, pe: Vec<f64>) -> Result<Drainage, NetError> {
+    if pe.len() != net.throats.len() {
+        return Err(NetError::Throat(format!(
+            "{} entry suctions for {} throats",
+            pe.len(),
+            net.throats.len()
+        )));
+    }
     let np = net.pores.len();
     let mut drained = vec![f64::INFINITY; np];
     let mut order = Vec::with_capacity(np);
@@ -224,15 +253,30 @@ pub fn drainage(net: &Network, o: &DrainOptions) -> Result<Drainage, NetError> {
 /// # Errors
 /// Bad angles, or a throat whose entry suction cannot be computed.
 pub fn imbibition(net: &Network, o: &ImbibeOptions) -> Result<Imbibition, NetError> {
+    let pe = throat_entries(net, o.theta_deg, o.surface_tension, o.entry)?;
+    imbibition_with(net, o, &pe)
+}
+
+/// [`imbibition`] with the throats' entry suctions given ([`throat_entries`] at the advancing
+/// angle and the options' model).
+///
+/// # Errors
+/// Bad angles, entries of the wrong length.
+pub fn imbibition_with(
+    net: &Network,
+    o: &ImbibeOptions,
+    pe: &[f64],
+) -> Result<Imbibition, NetError> {
     check_angle(o.theta_deg, o.surface_tension)?;
+    if pe.len() != net.throats.len() {
+        return Err(NetError::Throat(format!(
+            "{} entry suctions for {} throats",
+            pe.len(),
+            net.throats.len()
+        )));
+    }
     let ct = o.theta_deg.to_radians().cos();
     let sg = o.surface_tension;
-    let pe: Vec<f64> = net
-        .throats
-        .par_iter()
-        .map(|t| entry_suction(t, o.theta_deg, sg, o.entry))
-        .collect::<Result<_, _>>()
-        .map_err(NetError::Throat)?;
     let mut fill: Vec<f64> = net
         .pores
         .iter()

@@ -36,7 +36,7 @@ pub mod invasion;
 pub mod network;
 
 pub use invasion::{
-    drainage, entry_suction, imbibition, DrainOptions, Drainage, EntryModel, ImbibeOptions,
-    Imbibition,
+    drainage, drainage_with, entry_suction, imbibition, imbibition_with, throat_entries,
+    DrainOptions, Drainage, EntryModel, ImbibeOptions, Imbibition,
 };
 pub use network::{Link, NetError, Network, Pore, Throat};
