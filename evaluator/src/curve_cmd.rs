@@ -340,6 +340,16 @@ fn run_inner(a: &CurveArgs, default_table: PathBuf) -> Result<(), Fail> {
     };
     let files = expand(&a.packings)?;
     if a.model == ModelArg::Full {
+        for (set, flag) in [
+            (a.direct, "--direct"),
+            (a.fallback_exact, "--fallback-exact"),
+            (a.out_dir.is_some(), "--out-dir"),
+            (a.slab_path, "--slab-path"),
+        ] {
+            if set {
+                return Err(Fail(2, format!("{flag} does not apply to --model full")));
+            }
+        }
         let c = crate::full_cmd::Common {
             files: &files,
             suctions: &suctions,

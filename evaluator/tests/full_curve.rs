@@ -183,7 +183,9 @@ fn same_bytes_for_one_and_two_threads_and_bad_input_named() {
     assert_eq!(out.status.code(), Some(4));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("liggghts-walled-150") && err.contains("periodic"), "{err}");
-    // An advancing angle below the receding one: exit 2.
-    let out = run("2", &["--theta", "20", "--theta-advancing", "10"]);
-    assert_eq!(out.status.code(), Some(2));
+    // An advancing angle below the receding one, or a pendular-only option: exit 2.
+    for extra in [&["--theta", "20", "--theta-advancing", "10"][..], &["--direct"][..]] {
+        let out = run("2", extra);
+        assert_eq!(out.status.code(), Some(2), "{extra:?}");
+    }
 }
