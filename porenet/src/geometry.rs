@@ -318,19 +318,23 @@ impl Triangle {
             let ya = (ri2 - xa * xa).max(0.0).sqrt();
             // Angles at c_i (and c_j) from the edge to the centre and from the centre to the
             // contact point.
-            let phi_i = ya.atan2(xa);
-            let phi_j = ya.atan2(d - xa);
-            let psi_i = ((r[i] * r[i] + ri2 - rm * rm) / (2.0 * r[i] * ri)).clamp(-1.0, 1.0).acos();
-            let psi_j = ((r[j] * r[j] + rj2 - rm * rm) / (2.0 * r[j] * rj)).clamp(-1.0, 1.0).acos();
-            let (bi, bj) = (phi_i - psi_i, phi_j - psi_j);
-            if bi < 0.0 || bj < 0.0 {
+            // phi: the angle from the edge to the centre, psi: from the centre to the contact
+            // point; beta = phi - psi by the difference formulas (no trigonometric call but
+            // one atan2 per side).
+            let (cpi, spi) = (xa / ri, ya / ri);
+            let (cpj, spj) = ((d - xa) / rj, ya / rj);
+            let cqi = ((r[i] * r[i] + ri2 - rm * rm) / (2.0 * r[i] * ri)).clamp(-1.0, 1.0);
+            let cqj = ((r[j] * r[j] + rj2 - rm * rm) / (2.0 * r[j] * rj)).clamp(-1.0, 1.0);
+            let (sqi, sqj) = ((1.0 - cqi * cqi).sqrt(), (1.0 - cqj * cqj).sqrt());
+            let (ci, si) = (cpi * cqi + spi * sqi, spi * cqi - cpi * sqi);
+            let (cj, sj) = (cpj * cqj + spj * sqj, spj * cqj - cpj * sqj);
+            if si < 0.0 || sj < 0.0 {
                 return None;
             }
+            let (bi, bj) = (si.atan2(ci), sj.atan2(cj));
             used[i] += bi;
             used[j] += bj;
             // Contact points and meniscus centre in the edge frame (c_i at the origin).
-            let (si, ci) = bi.sin_cos();
-            let (sj, cj) = bj.sin_cos();
             let pi = [r[i] * ci, r[i] * si];
             let pj = [d - r[j] * cj, r[j] * sj];
             let cm = [xa, ya];
