@@ -16,6 +16,7 @@ macro_rules! println {
 }
 
 mod curve;
+mod full_model;
 mod plot;
 mod record;
 mod study;

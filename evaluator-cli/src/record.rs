@@ -81,11 +81,31 @@ fn meta_text(v: &Value) -> String {
     }
 }
 
+/// A point and the columns a model adds after the common ones (the full model's pendular
+/// saturation and saturated pore fraction), with the same keys in CSV and JSON.
+pub struct Row<'a> {
+    /// The retention point.
+    pub point: &'a Point,
+    /// Extra (key, value) columns, the same keys on every row of a curve.
+    pub extra: Vec<(&'static str, f64)>,
+}
+
 /// One CSV of any number of curves: `# key: value` comment lines for `common` (the inputs), one
-/// `# packing NAME: ...` line per curve with its own facts (those that are not null), then a header and one row per point
-/// with the packing's name first (several packings make one valid CSV; readers skip `#` lines,
-/// e.g. pandas' `comment="#"`).
+/// `# packing NAME: ...` line per curve with its own facts (those that are not null), then a
+/// header and one row per point with the packing's name first (several packings make one valid
+/// CSV; readers skip `#` lines, e.g. pandas' `comment="#"`).
 pub fn csv(common: &Meta, curves: &[(String, Meta, &[Point])]) -> String {
+    let rows: Vec<(String, Meta, Vec<Row>)> = curves
+        .iter()
+        .map(|(n, f, pts)| {
+            (n.clone(), f.clone(), pts.iter().map(|p| Row { point: p, extra: vec![] }).collect())
+        })
+        .collect();
+    rows_csv(common, &rows)
+}
+
+/// As [`csv`], for rows with extra columns (their keys from the first row).
+pub fn rows_csv(common: &Meta, curves: &[(String, Meta, Vec<Row>)]) -> String {
     let mut s = String::new();
     for (k, v) in common {
         let _ = writeln!(s, "# {k}: {}", meta_text(v));
@@ -100,18 +120,22 @@ pub fn csv(common: &Meta, curves: &[(String, Meta, &[Point])]) -> String {
             let _ = writeln!(s, "# packing {name}: {}", f.join(", "));
         }
     }
+    let extra: Vec<&str> = curves
+        .iter()
+        .find_map(|(_, _, rows)| rows.first())
+        .map_or(vec![], |r| r.extra.iter().map(|(k, _)| *k).collect());
     s += "packing";
-    for k in keys() {
+    for k in keys().chain(extra.iter().copied()) {
         s.push(',');
         s += k;
     }
     s.push('\n');
-    for (name, _, pts) in curves {
-        for p in pts.iter() {
+    for (name, _, rows) in curves {
+        for r in rows {
             s += &csv_field(name);
             for c in COLUMNS {
                 s.push(',');
-                match (c.get)(p) {
+                match (c.get)(r.point) {
                     Cell::Int(n) => {
                         let _ = write!(s, "{n}");
                     }
@@ -121,10 +145,24 @@ pub fn csv(common: &Meta, curves: &[(String, Meta, &[Point])]) -> String {
                     Cell::Missing => {}
                 }
             }
+            for (_, x) in &r.extra {
+                let _ = write!(s, ",{x:.9e}");
+            }
             s.push('\n');
         }
     }
     s
+}
+
+/// A row as a JSON object: [`point_json`]'s keys, then the extra ones.
+pub fn row_json(r: &Row) -> Value {
+    let mut v = point_json(r.point);
+    if let Value::Object(m) = &mut v {
+        for (k, x) in &r.extra {
+            m.insert((*k).into(), json!(x));
+        }
+    }
+    v
 }
 
 /// A CSV field: quoted when it holds a comma, a quote or a line break.
