@@ -381,3 +381,59 @@ pub fn scene_table(needs: &SceneNeeds, theta: f64, tol: f64, quiet: bool) -> Res
         f *= 1.3;
     }
 }
+
+/// `tablegen build`: a named or given grid, a shard of it, or a table for one scene.
+pub fn build_cmd(args: &crate::BuildArgs) -> Result<(), crate::Fail> {
+    (|| -> Result<(), String> {
+        if let Some(scene) = &args.scene {
+            let theta: f64 = args
+                .theta
+                .as_deref()
+                .ok_or("--scene needs --theta DEG (one contact angle)")?
+                .parse()
+                .map_err(|_| "--scene: --theta takes one angle in degrees".to_string())?;
+            // MIN:MAX (a range of two ends): parsed as the list MIN,MAX, unit suffix kept.
+            let text = args.suction.as_deref().ok_or("--scene needs --suction MIN:MAX")?;
+            let s = clikit::suction::parse(&text.replacen(':', ",", 1))?;
+            let (lo, hi) = (
+                s.iter().copied().fold(f64::INFINITY, f64::min),
+                s.iter().copied().fold(0.0, f64::max),
+            );
+            let needs = scene_needs(scene, theta, args.surface_tension, lo, hi)?;
+            if !args.quiet {
+                eprintln!(
+                    "scene {}: {} candidate pairs, r >= {:.4}, H in [{:.4e}, {:.4e}]",
+                    scene.display(),
+                    needs.pairs,
+                    needs.r_min,
+                    needs.h.0,
+                    needs.h.1
+                );
+            }
+            let t = scene_table(&needs, theta, args.tolerance, args.quiet)?;
+            t.save(&args.out).map_err(|e| e.to_string())?;
+            if !args.quiet {
+                print_check(&t.check);
+                eprintln!("wrote {}", args.out.display());
+            }
+            return Ok(());
+        }
+        let spec = args.spec()?;
+        check_memory(&spec, args.shard.is_some(), args.check)?;
+        match &args.shard {
+            Some(t) => build_shard_file(&spec, Shard::parse(t)?, &args.out, args.quiet),
+            None => build_table(&spec, &args.out, args.resume, args.check, args.quiet).map(|_| ()),
+        }
+    })()
+    .map_err(|e| crate::Fail(2, e))
+}
+
+/// `tablegen merge`.
+pub fn merge_cmd(
+    shards: &[PathBuf],
+    out: &Path,
+    check: usize,
+    quiet: bool,
+) -> Result<(), crate::Fail> {
+    merge_files(shards, out, check, quiet).map(|_| ()).map_err(|e| crate::Fail(2, e))
+}

@@ -496,3 +496,19 @@ pub fn audit_volume(out: &Path) -> Result<String, String> {
         .map_err(|e| format!("{}: {e}", out.display()))?;
     Ok(md)
 }
+
+/// `tablegen compare`: the figures and CSVs in `out`, the Markdown table on stdout.
+pub fn run_cmd(out: &Path, o: &Options) -> Result<(), crate::Fail> {
+    let rows = run(out, o).map_err(|e| crate::Fail(1, e))?;
+    print!("{}", markdown_table(&rows));
+    eprintln!("wrote {}", out.display());
+    Ok(())
+}
+
+/// `tablegen audit-volume`: the audit in `out`, its Markdown summary on stdout.
+pub fn audit_cmd(out: &Path) -> Result<(), crate::Fail> {
+    let md = audit_volume(out).map_err(|e| crate::Fail(1, e))?;
+    print!("{md}");
+    eprintln!("wrote {}", out.display());
+    Ok(())
+}
