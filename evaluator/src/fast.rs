@@ -348,6 +348,27 @@ fn clenshaw2(a: &[f32; KD], ua: f64, b: &[f32; KD], ub: f64) -> f64 {
     (ua * a1 - a2 + a[0] as f64) + (ub * b1 - b2 + b[0] as f64)
 }
 
+/// The scene grid covering every pair of `scene` at the ln(s/sigma) values `ls` (ascending):
+/// r over the pairs' range, H from the smallest R2 at the lowest suction to the largest at the
+/// highest.
+fn scene_grid<'t>(
+    table: &'t Table,
+    scene: &Scene,
+    m: &Material,
+    ls: &[f64],
+) -> Result<SceneGrid<'t>, NotCovered> {
+    let (mut r_lo, mut r_hi, mut r2_lo, mut r2_hi) = (1.0f64, 0.0f64, f64::INFINITY, 0.0f64);
+    for q in &scene.pairs {
+        r_lo = r_lo.min(q.r);
+        r_hi = r_hi.max(q.r);
+        r2_lo = r2_lo.min(q.r2);
+        r2_hi = r2_hi.max(q.r2);
+    }
+    let h_lo = (ls[0].exp() * r2_lo).min(1e300);
+    let h_hi = ls[ls.len() - 1].exp() * r2_hi;
+    SceneGrid::new(table, m.theta_deg, (r_lo, r_hi), (h_lo, h_hi))
+}
+
 /// The scene-level structure: both families, for suctions x = ln H in [x_lo, x_hi].
 pub struct SceneGrid<'t> {
     table: &'t Table,
@@ -728,17 +749,8 @@ pub fn curve(
     let mut order: Vec<usize> = (0..ns).collect();
     order.sort_by(|&a, &b| suctions_pa[a].total_cmp(&suctions_pa[b]));
     let ls: Vec<f64> = order.iter().map(|&j| (suctions_pa[j] / m.surface_tension).ln()).collect();
-    let (mut r_lo, mut r_hi, mut r2_lo, mut r2_hi) = (1.0f64, 0.0f64, f64::INFINITY, 0.0f64);
-    for q in &scene.pairs {
-        r_lo = r_lo.min(q.r);
-        r_hi = r_hi.max(q.r);
-        r2_lo = r2_lo.min(q.r2);
-        r2_hi = r2_hi.max(q.r2);
-    }
-    let h_lo = (ls[0].exp() * r2_lo).min(1e300);
-    let h_hi = ls[ns - 1].exp() * r2_hi;
     let t0 = std::time::Instant::now();
-    let grid = SceneGrid::new(table, m.theta_deg, (r_lo, r_hi), (h_lo, h_hi))?;
+    let grid = scene_grid(table, scene, m, &ls)?;
     let t1 = std::time::Instant::now();
     let has_geometry = scene.pairs.iter().all(|q| q.geometry.is_some());
     let np = scene.pairs.len();
@@ -931,16 +943,7 @@ pub fn pair_values(
         return Err(nc("pair_values needs ascending suctions".into()));
     }
     let ls: Vec<f64> = suctions_pa.iter().map(|s| (s / m.surface_tension).ln()).collect();
-    let (mut r_lo, mut r_hi, mut r2_lo, mut r2_hi) = (1.0f64, 0.0f64, f64::INFINITY, 0.0f64);
-    for q in &scene.pairs {
-        r_lo = r_lo.min(q.r);
-        r_hi = r_hi.max(q.r);
-        r2_lo = r2_lo.min(q.r2);
-        r2_hi = r2_hi.max(q.r2);
-    }
-    let h_lo = (ls[0].exp() * r2_lo).min(1e300);
-    let h_hi = ls[ns - 1].exp() * r2_hi;
-    let grid = SceneGrid::new(table, m.theta_deg, (r_lo, r_hi), (h_lo, h_hi))?;
+    let grid = scene_grid(table, scene, m, &ls)?;
     let np = scene.pairs.len();
     let mut volume = vec![0.0f64; np * ns];
     let mut force = vec![0.0f64; np * ns];

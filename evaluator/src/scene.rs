@@ -53,6 +53,24 @@ pub struct PairGeom {
     pub geometry: Option<([f64; 3], [f64; 3])>,
 }
 
+impl PairGeom {
+    /// The pair of grains `i, j` with radii `radii` (m, either order) and surface gap `gap` (m,
+    /// negative where they overlap: D* = 0 there), and the contact normal from grain `i` to `j`
+    /// with the branch vector when positions are known: ordered so that sphere 1 is the
+    /// smaller ([`OrderedPair`]), the normal flipped with it.
+    pub fn new(
+        grains: (usize, usize),
+        radii: (f64, f64),
+        gap: f64,
+        geometry: Option<([f64; 3], [f64; 3])>,
+    ) -> Self {
+        let o = OrderedPair::of(radii.0, radii.1);
+        let grains = if o.swapped { (grains.1, grains.0) } else { grains };
+        let geometry = geometry.map(|(n, l)| if o.swapped { (n.map(|x| -x), l) } else { (n, l) });
+        PairGeom { r: o.r, r2: o.r2, dstar: gap.max(0.0) / o.r2, grains, geometry }
+    }
+}
+
 /// A packing reduced to what the retention curve needs.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scene {
@@ -248,22 +266,7 @@ impl Scene {
         }
         let out = pairs
             .iter()
-            .map(|q| {
-                let o = OrderedPair::of(q.r1, q.r2);
-                let (small, large, n) = if o.swapped {
-                    (q.j, q.i, [-q.normal[0], -q.normal[1], -q.normal[2]])
-                } else {
-                    (q.i, q.j, q.normal)
-                };
-                let r2 = o.r2;
-                PairGeom {
-                    r: o.r,
-                    r2,
-                    dstar: q.gap.max(0.0) / r2,
-                    grains: (small, large),
-                    geometry: Some((n, q.branch)),
-                }
-            })
+            .map(|q| PairGeom::new((q.i, q.j), (q.r1, q.r2), q.gap, Some((q.normal, q.branch))))
             .collect();
         Ok(Scene {
             pairs: out,
@@ -309,18 +312,7 @@ impl Scene {
         let pairs = c
             .contacts()
             .iter()
-            .map(|q| {
-                let o = OrderedPair::of(q.r1, q.r2);
-                let (small, large) = if o.swapped { (q.j, q.i) } else { (q.i, q.j) };
-                let r2 = o.r2;
-                PairGeom {
-                    r: o.r,
-                    r2,
-                    dstar: q.gap.max(0.0) / r2,
-                    grains: (small, large),
-                    geometry: None,
-                }
-            })
+            .map(|q| PairGeom::new((q.i, q.j), (q.r1, q.r2), q.gap, None))
             .collect();
         Scene {
             pairs,
