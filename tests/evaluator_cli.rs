@@ -476,3 +476,29 @@ fn study_reproduces_the_seeds_trends() {
     assert!(cmp.contains("pendular part"), "{cmp}");
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+#[test]
+fn the_output_says_where_the_pendular_model_holds() {
+    // HN31 from 1 kPa: menisci merge at the low suctions (the funicular range), so the output
+    // names the suction from which the pendular model holds, and stderr points to --model full;
+    // from 50 kPa up it holds everywhere.
+    let p = data("packings/yade-hostun-hn31-4000.spheres");
+    let (c, out, err) = curve(&[&p, "--suction", "1:1000:20kPa", "--json"]);
+    assert_eq!(c, 0, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    let from = v["pendular_from_pa"].as_f64().unwrap();
+    let pts = v["points"].as_array().unwrap();
+    for q in pts {
+        let (s, m) = (q["suction_pa"].as_f64().unwrap(), q["merged_fraction"].as_f64().unwrap());
+        assert!(s < from || m < 0.05, "merged {m} at {s} Pa, above {from}");
+    }
+    let below: Vec<&Value> =
+        pts.iter().filter(|q| q["suction_pa"].as_f64().unwrap() < from).collect();
+    assert!(below.last().unwrap()["merged_fraction"].as_f64().unwrap() >= 0.05);
+    assert!(err.contains("--model full"), "{err}");
+    let (c, out, err) = curve(&[&p, "--suction", "50:1000:5kPa", "--json"]);
+    assert_eq!(c, 0, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["pendular_model_holds"], "everywhere in the range");
+    assert!(v["pendular_from_pa"].is_null() && !err.contains("--model full"), "{err}");
+}

@@ -420,6 +420,9 @@ fn evaluate(a: &CurveArgs, job: &Job, file: &Path) -> Result<Done, Fail> {
     })
 }
 
+/// Merged-menisci fraction above which the pendular model is said not to hold.
+const PENDULAR_MAX_MERGED: f64 = 0.05;
+
 /// The inputs every curve of the run shares.
 fn common_meta(a: &CurveArgs, job: &Job) -> record::Meta {
     let m = &job.material;
@@ -452,7 +455,15 @@ fn common_meta(a: &CurveArgs, job: &Job) -> record::Meta {
 /// The facts of one packing's curve.
 fn facts(d: &Done) -> record::Meta {
     let sc = &d.scene;
+    let (valid, from) = match retention::pendular_range(&d.points, PENDULAR_MAX_MERGED) {
+        retention::PendularRange::Everywhere => ("everywhere in the range".to_string(), None),
+        retention::PendularRange::From(s) => (format!("from {s:.6e} Pa up"), Some(s)),
+        retention::PendularRange::Nowhere => ("nowhere in the range".to_string(), None),
+        retention::PendularRange::Unknown => ("unknown (no grain positions)".to_string(), None),
+    };
     vec![
+        ("pendular_model_holds", json!(valid)),
+        ("pendular_from_pa", json!(from)),
         ("grains", json!(sc.grains)),
         ("candidate_pairs", json!(sc.pairs.len())),
         ("sample_volume_m3", json!(sc.cell_volume)),
@@ -484,6 +495,19 @@ fn run_inner(a: &CurveArgs, default_table: Result<PathBuf, String>) -> Result<()
         for d in &done {
             for n in &d.notes {
                 eprintln!("evaluator: {}: {n}", d.name);
+            }
+            match retention::pendular_range(&d.points, PENDULAR_MAX_MERGED) {
+                retention::PendularRange::From(s) => eprintln!(
+                    "evaluator: {}: below {s:.4e} Pa the menisci of more than 5 % of the grains \
+                     merge: the pendular model does not hold there (--model full)",
+                    d.name
+                ),
+                retention::PendularRange::Nowhere => eprintln!(
+                    "evaluator: {}: the menisci of more than 5 % of the grains merge at every \
+                     suction asked for: the pendular model does not hold (--model full)",
+                    d.name
+                ),
+                _ => {}
             }
             match (&job.measured, &d.measured_comparison) {
                 (Some(_), Some(c)) => eprintln!(

@@ -83,10 +83,10 @@ fn sr_at(points: &[Point], s: f64) -> Option<f64> {
 
 /// The smallest suction above which fewer than 5 % of the grains have merged menisci.
 fn pendular_onset(points: &[Point]) -> Option<f64> {
-    let mut p: Vec<&Point> = points.iter().collect();
-    p.sort_by(|a, b| a.suction_pa.total_cmp(&b.suction_pa));
-    let k = p.iter().rposition(|q| q.merged_fraction.unwrap_or(0.0) >= 0.05)?;
-    p.get(k + 1).map(|q| q.suction_pa)
+    match retention::pendular_range(points, 0.05) {
+        retention::PendularRange::From(s) => Some(s),
+        _ => None,
+    }
 }
 
 pub fn run(a: StudyArgs, default_table: Result<PathBuf, String>) -> ExitCode {

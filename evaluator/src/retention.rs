@@ -387,6 +387,45 @@ fn overlapping(ms: &[([f64; 3], f64, f64)]) -> bool {
     false
 }
 
+/// Where the pendular model holds along a curve, by its merged-menisci fraction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PendularRange {
+    /// At every suction of the curve fewer than the threshold's share of grains have merged
+    /// menisci.
+    Everywhere,
+    /// From this suction (Pa) up; below it, menisci merge (the funicular range: `--model full`).
+    From(f64),
+    /// At no suction of the curve.
+    Nowhere,
+    /// Unknown: the curve has no merged fraction (a contact list, no positions).
+    Unknown,
+}
+
+/// The pendular range of a curve: the smallest suction above which (every point of the curve
+/// at or above it) fewer than `max_merged` of the grains have merged menisci.
+///
+/// ```
+/// use evaluator::retention::{pendular_range, PendularRange, Point};
+/// let p = |s: f64, m: f64| Point { suction_pa: s, merged_fraction: Some(m), ..Point::empty() };
+/// let c = [p(1e3, 0.5), p(2e3, 0.1), p(4e3, 0.01), p(8e3, 0.0)];
+/// assert_eq!(pendular_range(&c, 0.05), PendularRange::From(4e3));
+/// assert_eq!(pendular_range(&c[2..], 0.05), PendularRange::Everywhere);
+/// assert_eq!(pendular_range(&c[..2], 0.05), PendularRange::Nowhere);
+/// ```
+pub fn pendular_range(points: &[Point], max_merged: f64) -> PendularRange {
+    if points.is_empty() || points.iter().any(|q| q.merged_fraction.is_none()) {
+        return PendularRange::Unknown;
+    }
+    let mut p: Vec<&Point> = points.iter().collect();
+    p.sort_by(|a, b| a.suction_pa.total_cmp(&b.suction_pa));
+    match p.iter().rposition(|q| q.merged_fraction.unwrap_or(0.0) >= max_merged) {
+        None => PendularRange::Everywhere,
+        Some(k) => {
+            p.get(k + 1).map_or(PendularRange::Nowhere, |q| PendularRange::From(q.suction_pa))
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -209,6 +209,25 @@ pub struct Point {
 }
 
 impl Point {
+    /// A point with no water and no bridges (every count and value zero, no stress or merged
+    /// fraction): the start of a struct update.
+    pub fn empty() -> Point {
+        Point {
+            suction_pa: 0.0,
+            bridges: 0,
+            coordination_number: 0.0,
+            water_volume: 0.0,
+            saturation: 0.0,
+            water_content_volumetric: 0.0,
+            water_content_gravimetric: 0.0,
+            merged_fraction: None,
+            stress: None,
+            capillary_stress_mean: None,
+            capillary_stress_deviator: None,
+            exact_fallback_pairs: 0,
+        }
+    }
+
     /// The first field that is not finite (NaN or infinite), if any: a curve must never print
     /// one as a number.
     pub fn non_finite(&self) -> Option<&'static str> {
