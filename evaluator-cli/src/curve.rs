@@ -44,6 +44,14 @@ pub enum PathArg {
     Wetting,
 }
 
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ModelArg {
+    /// Pendular bridges only.
+    Pendular,
+    /// The whole curve: the pore network above the pendular range, bridges in drained pores.
+    Full,
+}
+
 #[derive(Args)]
 pub struct CurveArgs {
     /// Packing files (Yade spheres, LIGGGHTS dump, CSV, contact list); several, or a glob.
@@ -130,6 +138,11 @@ pub struct CurveArgs {
     /// No progress bar and no notes on stderr (errors are still printed).
     #[arg(long, short = 'q')]
     quiet: bool,
+    /// Retention model (the pendular one unless asked).
+    #[arg(long, value_enum, default_value_t = ModelArg::Pendular)]
+    model: ModelArg,
+    #[command(flatten)]
+    full: crate::full_model::FullArgs,
     /// Use the pair-by-pair slab path (the one before the scene-level Chebyshev structure),
     /// for benchmarks and comparisons.
     #[arg(long, hide = true)]
@@ -407,6 +420,9 @@ fn evaluate(a: &CurveArgs, job: &Job, file: &Path) -> Result<Done, Fail> {
     })
 }
 
+/// Merged-menisci fraction above which the pendular model is said not to hold.
+const PENDULAR_MAX_MERGED: f64 = 0.05;
+
 /// The inputs every curve of the run shares.
 fn common_meta(a: &CurveArgs, job: &Job) -> record::Meta {
     let m = &job.material;
@@ -439,7 +455,15 @@ fn common_meta(a: &CurveArgs, job: &Job) -> record::Meta {
 /// The facts of one packing's curve.
 fn facts(d: &Done) -> record::Meta {
     let sc = &d.scene;
+    let (valid, from) = match retention::pendular_range(&d.points, PENDULAR_MAX_MERGED) {
+        retention::PendularRange::Everywhere => ("everywhere in the range".to_string(), None),
+        retention::PendularRange::From(s) => (format!("from {s:.6e} Pa up"), Some(s)),
+        retention::PendularRange::Nowhere => ("nowhere in the range".to_string(), None),
+        retention::PendularRange::Unknown => ("unknown (no grain positions)".to_string(), None),
+    };
     vec![
+        ("pendular_model_holds", json!(valid)),
+        ("pendular_from_pa", json!(from)),
         ("grains", json!(sc.grains)),
         ("candidate_pairs", json!(sc.pairs.len())),
         ("sample_volume_m3", json!(sc.cell_volume)),
@@ -450,6 +474,9 @@ fn facts(d: &Done) -> record::Meta {
 }
 
 fn run_inner(a: &CurveArgs, default_table: Result<PathBuf, String>) -> Result<(), Fail> {
+    if a.model == ModelArg::Full {
+        return full_model(a, default_table);
+    }
     let job = job(a, default_table)?;
     let batch = job.files.len() > 1;
     let bar = clikit::progress::Progress::new("curves", job.files.len(), !batch || a.quiet);
@@ -468,6 +495,19 @@ fn run_inner(a: &CurveArgs, default_table: Result<PathBuf, String>) -> Result<()
         for d in &done {
             for n in &d.notes {
                 eprintln!("evaluator: {}: {n}", d.name);
+            }
+            match retention::pendular_range(&d.points, PENDULAR_MAX_MERGED) {
+                retention::PendularRange::From(s) => eprintln!(
+                    "evaluator: {}: below {s:.4e} Pa the menisci of more than 5 % of the grains \
+                     merge: the pendular model does not hold there (--model full)",
+                    d.name
+                ),
+                retention::PendularRange::Nowhere => eprintln!(
+                    "evaluator: {}: the menisci of more than 5 % of the grains merge at every \
+                     suction asked for: the pendular model does not hold (--model full)",
+                    d.name
+                ),
+                _ => {}
             }
             match (&job.measured, &d.measured_comparison) {
                 (Some(_), Some(c)) => eprintln!(
@@ -577,4 +617,43 @@ fn run_inner(a: &CurveArgs, default_table: Result<PathBuf, String>) -> Result<()
         }
     }
     Ok(())
+}
+
+/// `--model full`: the pore network and the table's bridges in drained pores
+/// ([`crate::full_model`]), after the pendular-only options are refused.
+fn full_model(a: &CurveArgs, default_table: Result<PathBuf, String>) -> Result<(), Fail> {
+    for (set, flag) in [
+        (a.direct, "--direct"),
+        (a.fallback_exact, "--fallback-exact"),
+        (a.out_dir.is_some(), "--out-dir"),
+        (a.slab_path, "--slab-path"),
+        (
+            a.sample_volume.is_some() || a.porosity.is_some() || a.grains_box,
+            "--sample-volume, --porosity, --grains-box",
+        ),
+    ] {
+        if set {
+            return Err(Fail(2, format!("{flag} does not apply to --model full")));
+        }
+    }
+    // The same checks and loads as the pendular model, then the full model's own run.
+    let job = job(a, default_table.clone())?;
+    let table = match &job.table_file {
+        Some((p, _)) => p.clone(),
+        None => a.table.clone().map_or(default_table, Ok).map_err(|e| Fail(3, e))?,
+    };
+    let c = crate::full_model::Common {
+        files: &job.files,
+        suctions: &job.suctions,
+        material: job.material,
+        table,
+        load: load_options(a),
+        drying: a.path == PathArg::Drying,
+        json: a.json,
+        out: a.out.as_deref(),
+        plot: a.plot.as_deref(),
+        measured: job.measured.as_ref(),
+        timing: a.timing,
+    };
+    crate::full_model::run(&c, &a.full).map_err(|(code, m)| Fail(code, m))
 }
