@@ -28,6 +28,17 @@ pub(crate) fn find_fold(fam: &mut Family<'_>) -> Result<FoldPoint, SolveError> {
         Some(g) if g.delta1_fold > 0.0 && g.delta1_fold < d1_max => (g.delta1_fold, 1.02),
         _ => (0.5 * crate::bridge::contact_estimate(fam.spec), 2.0),
     };
+    find_fold_from(fam, start, factor)
+}
+
+/// Finds the fold of `fam` from `start`, hunting for the bracket with steps of `factor` (> 1)
+/// in delta1, squared at each further step.
+pub(crate) fn find_fold_from(
+    fam: &mut Family<'_>,
+    start: f64,
+    factor: f64,
+) -> Result<FoldPoint, SolveError> {
+    let d1_max = fam.d1_max();
     // Hunt for a bracket: slope > 0 at `left`, slope < 0 (or no profile) at `right`.
     let mut x = start;
     let first = fam.eval(x)?;
@@ -142,20 +153,24 @@ pub(crate) fn find_fold(fam: &mut Family<'_>) -> Result<FoldPoint, SolveError> {
     if right_slope == 0.0 {
         right_slope = -0.0;
     }
-    let mut last: Option<Eval> = None;
+    // The last few evaluations: Brent's answer is one of its iterates, often not the last one,
+    // and evaluating it again would give the same bits.
+    let mut seen: [Option<Eval>; 4] = [None; 4];
+    let mut k = 0;
     let xtol = fam.xtol(right);
     let max_eval = fam.opts.max_evaluations;
     let root = brent(left, sl, right, right_slope, xtol, max_eval, |d1| match fam.eval(d1)? {
         Some(e) => {
-            last = Some(e);
+            seen[k % 4] = Some(e);
+            k += 1;
             Ok(e.slope)
         }
         None => Err(SolveError::NoFold("bracket interior has no profile".into())),
     })
     .map_err(|e| e.unwrap_or_else(|| SolveError::NotConverged("fold".into())))?;
-    let eval = match last {
-        Some(e) if e.contact.d1 == root.x => e,
-        _ => fam
+    let eval = match seen.iter().flatten().find(|e| e.contact.d1 == root.x) {
+        Some(e) => *e,
+        None => fam
             .eval(root.x)?
             .ok_or_else(|| SolveError::NoFold("fold point has no profile".into()))?,
     };

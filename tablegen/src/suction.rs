@@ -60,6 +60,45 @@ impl<'a> Suction<'a> {
         })
     }
 
+    /// The filling angle delta1 at the fold (radians): the guess for a neighbouring fold search
+    /// (`SolveOptions::guess`'s `delta1_fold`).
+    pub fn fold_delta1(&self) -> f64 {
+        self.fold.d1
+    }
+
+    /// Gap evaluations the fold search took.
+    pub fn fold_evaluations(&self) -> usize {
+        self.fold_evaluations
+    }
+
+    /// As [`Suction::new`], with the fold searched from `delta1_fold` (radians, e.g. extrapolated
+    /// from neighbouring folds) in bracketing steps of relative size `rel_step` (clamped to
+    /// [1e-12, 1]); the same fold to the solver's tolerance, in fewer gap evaluations when the
+    /// guess is within a few steps of it. Invalid guesses fall back to the cold search.
+    ///
+    /// # Errors
+    /// As [`Suction::new`].
+    pub fn near(
+        spec: &'a BridgeSpec,
+        opts: &SolveOptions,
+        delta1_fold: f64,
+        rel_step: f64,
+    ) -> Result<Self, SolveError> {
+        let mut fam = Family::new(spec, opts);
+        let fold = if delta1_fold > 0.0 && delta1_fold < fam.d1_max() && rel_step.is_finite() {
+            crate::rupture::find_fold_from(&mut fam, delta1_fold, 1.0 + rel_step.clamp(1e-12, 1.0))?
+        } else {
+            crate::rupture::find_fold(&mut fam)?
+        };
+        Ok(Suction {
+            spec,
+            opts: *opts,
+            fold,
+            fold_evaluations: fam.evaluations,
+            fold_bound: fam.worst_bound,
+        })
+    }
+
     /// D*_rupt at this suction.
     pub fn rupture_gap(&self) -> f64 {
         self.fold.eval.gap

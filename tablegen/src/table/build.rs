@@ -7,21 +7,63 @@
 
 use super::{ErrorStat, Provenance, Table, TableOutcome, TableSpec};
 use crate::sample::Rng;
-use crate::{rupture, BridgeSpec, Outcome, SolveOptions, Suction};
+use crate::{BridgeSpec, Outcome, SolveOptions, Suction};
 use rayon::prelude::*;
 
 /// Values of one solved line: per s node the four quantities (or `None` where the solver
 /// failed).
 pub type LineValues = Vec<Option<[f64; 4]>>;
 
-/// ln D*_rupt at one node of the refined rupture grid (`None`: no fold found).
+/// ln D*_rupt at one node of the refined rupture grid (`None`: no fold found); the value
+/// [`solve_rupture_nodes`] gives it.
 pub fn solve_rupture_node(spec: &TableSpec, node: usize) -> Option<f64> {
+    solve_rupture_nodes(spec, node..node + 1)[0]
+}
+
+/// ln D*_rupt at nodes `nodes` of the refined rupture grid (`None`: no fold found).
+///
+/// The nodes of one (r, theta) run along H form a chain: its first node is searched cold, each
+/// further one from the folds before it (their delta1 extrapolated in H, in steps a few times
+/// the last extrapolation's error), so a fold costs some 6 gap evaluations instead of 10. A
+/// node's value depends only on the spec and its chain (a range that starts inside a chain
+/// walks the chain from its first node), so builds are the same whatever the threads or shards.
+pub fn solve_rupture_nodes(spec: &TableSpec, nodes: std::ops::Range<usize>) -> Vec<Option<f64>> {
     let [ra, ta, ha] = spec.rupture_axes();
-    let ih = node % ha.n;
-    let it = (node / ha.n) % ta.n;
-    let ir = node / (ha.n * ta.n);
-    let bs = BridgeSpec::new(ra.node(ir), ta.node(it), ha.node(ih)).ok()?;
-    rupture(&bs, &SolveOptions::default()).ok().map(|f| f.rupture_gap.ln())
+    let mut out = Vec::with_capacity(nodes.len());
+    let mut chain = nodes.start / ha.n;
+    while chain * ha.n < nodes.end {
+        let (ir, it) = (chain / ta.n, chain % ta.n);
+        let first = chain * ha.n;
+        let last = (nodes.end - first).min(ha.n); // nodes of this chain needed: 0..last
+        let mut prev: Vec<f64> = Vec::with_capacity(ha.n);
+        let mut step = 0.02;
+        for ih in 0..last {
+            let val = BridgeSpec::new(ra.node(ir), ta.node(it), ha.node(ih)).ok().and_then(|bs| {
+                let o = SolveOptions::default();
+                let fold = |at: Suction| (at.fold_delta1(), at.rupture_gap());
+                let guess = match prev.len() {
+                    0 => return Suction::new(&bs, &o).ok().map(fold),
+                    1 => prev[0],
+                    2 => 2.0 * prev[1] - prev[0],
+                    k => 3.0 * prev[k - 1] - 3.0 * prev[k - 2] + prev[k - 3],
+                };
+                Suction::near(&bs, &o, guess, step).ok().map(fold).inspect(|&(d1, _)| {
+                    step = (4.0 * ((guess - d1) / d1).abs()).clamp(1e-10, 0.02);
+                })
+            });
+            // A failed node restarts the chain's extrapolation.
+            match &val {
+                Some((d1, _)) => prev.push(*d1),
+                None => prev.clear(),
+            }
+            if first + ih >= nodes.start {
+                let d = val.map(|(_, d)| d).filter(|d| d.is_finite() && *d > 0.0);
+                out.push(d.map(f64::ln));
+            }
+        }
+        chain += 1;
+    }
+    out
 }
 
 /// Solves one (r, theta, H) line of `spec`.
@@ -150,15 +192,20 @@ pub fn build_shard(
     }
     let nodes = shard.range(spec.rupture_nodes());
     let first = nodes.start;
-    let rupt: Vec<Option<f64>> = nodes
+    // Whole chains along H (see `solve_rupture_nodes`), cut to the shard's range.
+    let hn = spec.rupture_axes()[2].n;
+    let chains = (nodes.start / hn)..nodes.end.div_ceil(hn);
+    let rupt: Vec<Option<f64>> = chains
         .into_par_iter()
-        .map(|n| {
-            let v = solve_rupture_node(spec, n);
+        .map(|c| {
+            let range = (c * hn).max(nodes.start)..((c + 1) * hn).min(nodes.end);
+            let v = solve_rupture_nodes(spec, range);
             if let Some(p) = progress {
-                p(1);
+                p(v.len());
             }
             v
         })
+        .flatten_iter()
         .collect();
     put_rupture(&mut table, first, &rupt);
     Ok(table)
