@@ -303,16 +303,7 @@ fn export_yade_files_hold_what_solve_answers() {
                 let row = &b.rows[i];
                 let (h, gap) = (format!("{:e}", row.u), format!("{:e}", row.d));
                 let (c, v, e) = json(&[
-                    "solve",
-                    "--r",
-                    &r,
-                    "--theta",
-                    "30",
-                    "--h",
-                    &h,
-                    "--gap",
-                    &gap,
-                    "--json",
+                    "solve", "--r", &r, "--theta", "30", "--h", &h, "--gap", &gap, "--json",
                 ]);
                 assert_eq!((c, v["status"].as_str()), (0, Some("ok")), "{name} {row:?} {e}");
                 for (key, x) in [
@@ -334,16 +325,7 @@ fn export_yade_files_hold_what_solve_answers() {
             if let Some(next) = f.blocks[0].rows.iter().map(|x| x.u).find(|&u| u > last) {
                 let (h, gap) = (format!("{next:e}"), format!("{:e}", b.d));
                 let (_, v, _) = json(&[
-                    "solve",
-                    "--r",
-                    &r,
-                    "--theta",
-                    "30",
-                    "--h",
-                    &h,
-                    "--gap",
-                    &gap,
-                    "--json",
+                    "solve", "--r", &r, "--theta", "30", "--h", &h, "--gap", &gap, "--json",
                 ]);
                 assert_eq!(v["status"], "no_bridge", "{name} D={gap} H={h}");
             }

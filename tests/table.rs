@@ -279,3 +279,39 @@ fn scene_scoped_table_meets_its_tolerance() {
     ));
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+#[test]
+fn rupture_grid_chains_match_cold_fold_searches_and_any_cut() {
+    // Rupture nodes are searched in chains along H, each from the folds before it: every node
+    // within the solver's tolerance of a cold search (the old path), and the same bits whatever
+    // range of the grid is asked for (shards cut chains: 7 shards of 3213 nodes cut inside them).
+    let spec = small_spec();
+    let [ra, ta, ha] = spec.rupture_axes();
+    let all = build::solve_rupture_nodes(&spec, 0..spec.rupture_nodes());
+    assert_eq!(all.len(), spec.rupture_nodes());
+    let mut worst = 0.0f64;
+    for (n, v) in all.iter().enumerate() {
+        let (ih, it, ir) = (n % ha.n, (n / ha.n) % ta.n, n / (ha.n * ta.n));
+        let bs = BridgeSpec::new(ra.node(ir), ta.node(it), ha.node(ih)).unwrap();
+        let cold = rupture(&bs, &SolveOptions::default()).unwrap().rupture_gap.ln();
+        let v = v.expect("a fold at every node");
+        worst = worst.max((v - cold).abs());
+        assert!((v - cold).abs() <= 1e-14 * cold.abs().max(1.0), "node {n}: {v} vs {cold}");
+    }
+    eprintln!("largest |ln D*_rupt - cold| {worst:e}");
+    for (start, end) in [(5, 6), (459, 918), (20, 43), (3212, 3213)] {
+        assert_eq!(
+            build::solve_rupture_nodes(&spec, start..end),
+            all[start..end],
+            "{start}..{end}"
+        );
+        assert_eq!(build::solve_rupture_node(&spec, start), all[start]);
+    }
+    let full = build::build(&spec, Provenance::default(), None).unwrap();
+    let parts: Vec<Table> = (0..7)
+        .map(|k| build::build_shard(&spec, Provenance::default(), Shard { k, n: 7 }, None).unwrap())
+        .collect();
+    let merged = build::merge(&parts).unwrap();
+    assert_eq!(merged.rupture, full.rupture);
+    assert_eq!(merged.data, full.data);
+}

@@ -89,6 +89,16 @@
 #define CB_VERSION_PATCH 0
 
 /**
+ * A prepared constant-suction contact: one pair (r), one contact angle, one suction H, the
+ * gap free. Made by cb_suction_contact_new from a cb_table (the table collapsed along r, theta
+ * and H once, some microseconds), queried with cb_suction_contact_bridge (one interpolation in
+ * the gap coordinate, tens of nanoseconds, the same answer as cb_bridge_at_suction), freed by
+ * cb_suction_contact_free; immutable, so one handle may be used from many threads. It does
+ * not refer to the table: the table may be closed while contacts live.
+ */
+typedef struct cb_suction_contact cb_suction_contact;
+
+/**
  * An open bridge table: opaque and immutable. Opened by cb_table_open, freed by
  * cb_table_close; one handle may be queried from many threads at once.
  */
@@ -336,6 +346,50 @@ int cb_bridge_si_at_volume(const cb_table *table,
                            double sigma_n_per_m,
                            double volume_m3,
                            cb_bridge_si *out);
+
+/**
+ * Prepares the contact of radius ratio `r`, contact angle `theta_deg` and reduced suction H =
+ * `suction` (dimensionless, as cb_bridge_at_suction) and stores a new handle in `*out`, which
+ * the caller frees with cb_suction_contact_free. Returns CB_OK, CB_ERR_NULL, or
+ * CB_ERR_INVALID (bad arguments, or outside the table's range or its valid data: the message
+ * says which) with `*out` set to NULL.
+ *
+ * # Safety
+ * `table` is NULL or an open handle; `out` is NULL or points to writable storage.
+ */
+int cb_suction_contact_new(const cb_table *table,
+                           double r,
+                           double theta_deg,
+                           double suction,
+                           cb_suction_contact **out);
+
+/**
+ * The stable bridge of a prepared constant-suction contact at gap D* = `gap`: what
+ * cb_bridge_at_suction answers for the contact's (r, theta, H) at that gap, to the last bit.
+ * Overlapping grains (`gap` < 0, normal in DEM) are answered as touching (gap 0). Status
+ * CB_STATUS_NO_BRIDGE beyond rupture, with `out->rupture_gap`. Returns CB_OK, CB_ERR_NULL, or
+ * CB_ERR_INVALID for a gap that is NaN or infinite.
+ *
+ * # Safety
+ * `contact` is NULL or a live handle; `out` is NULL or points to writable storage.
+ */
+int cb_suction_contact_bridge(const cb_suction_contact *contact, double gap, cb_bridge *out);
+
+/**
+ * The constant-suction rupture gap D*_rupt of a prepared contact, in `*out`.
+ *
+ * # Safety
+ * `contact` is NULL or a live handle; `out` is NULL or points to writable storage.
+ */
+int cb_suction_contact_rupture_gap(const cb_suction_contact *contact, double *out);
+
+/**
+ * Frees a prepared constant-suction contact (NULL is fine).
+ *
+ * # Safety
+ * `contact` is NULL or a handle from cb_suction_contact_new not freed before.
+ */
+void cb_suction_contact_free(cb_suction_contact *contact);
 
 /**
  * Prepares the constant-volume contact of spheres of radius ratio `r` in (0, 1] (lengths over

@@ -584,6 +584,103 @@ mod tests {
     }
 }
 
+/// A prepared constant-suction contact: one pair (r), one contact angle, one suction H, the
+/// gap free. Made by cb_suction_contact_new from a cb_table (the table collapsed along r, theta
+/// and H once, some microseconds), queried with cb_suction_contact_bridge (one interpolation in
+/// the gap coordinate, tens of nanoseconds, the same answer as cb_bridge_at_suction), freed by
+/// cb_suction_contact_free; immutable, so one handle may be used from many threads. It does
+/// not refer to the table: the table may be closed while contacts live.
+pub struct cb_suction_contact {
+    contact: tablegen::table::ContactAtSuction,
+    suction: f64,
+}
+
+const _: fn() = || {
+    fn shareable<T: Send + Sync>() {}
+    shareable::<cb_suction_contact>();
+};
+
+/// Prepares the contact of radius ratio `r`, contact angle `theta_deg` and reduced suction H =
+/// `suction` (dimensionless, as cb_bridge_at_suction) and stores a new handle in `*out`, which
+/// the caller frees with cb_suction_contact_free. Returns CB_OK, CB_ERR_NULL, or
+/// CB_ERR_INVALID (bad arguments, or outside the table's range or its valid data: the message
+/// says which) with `*out` set to NULL.
+///
+/// # Safety
+/// `table` is NULL or an open handle; `out` is NULL or points to writable storage.
+#[no_mangle]
+pub unsafe extern "C" fn cb_suction_contact_new(
+    table: *const cb_table,
+    r: f64,
+    theta_deg: f64,
+    suction: f64,
+    out: *mut *mut cb_suction_contact,
+) -> c_int {
+    guard(|| {
+        let out = out_ref(out, "out")?;
+        *out = std::ptr::null_mut();
+        let t = table_ref(table)?;
+        let contact = t
+            .prepare_contact(r, theta_deg, suction)
+            .map_err(|e| fail(CB_ERR_INVALID, e.to_string()))?;
+        *out = Box::into_raw(Box::new(cb_suction_contact { contact, suction }));
+        Ok(())
+    })
+}
+
+/// The stable bridge of a prepared constant-suction contact at gap D* = `gap`: what
+/// cb_bridge_at_suction answers for the contact's (r, theta, H) at that gap, to the last bit.
+/// Overlapping grains (`gap` < 0, normal in DEM) are answered as touching (gap 0). Status
+/// CB_STATUS_NO_BRIDGE beyond rupture, with `out->rupture_gap`. Returns CB_OK, CB_ERR_NULL, or
+/// CB_ERR_INVALID for a gap that is NaN or infinite.
+///
+/// # Safety
+/// `contact` is NULL or a live handle; `out` is NULL or points to writable storage.
+#[no_mangle]
+pub unsafe extern "C" fn cb_suction_contact_bridge(
+    contact: *const cb_suction_contact,
+    gap: f64,
+    out: *mut cb_bridge,
+) -> c_int {
+    guard(|| {
+        let out = out_ref(out, "out")?;
+        *out = cb_bridge::empty(CB_STATUS_OUT_OF_RANGE);
+        let c = contact.as_ref().ok_or_else(|| fail(CB_ERR_NULL, "contact is NULL"))?;
+        if !gap.is_finite() {
+            return Err(fail(CB_ERR_INVALID, format!("invalid gap = {gap}: must be finite")));
+        }
+        *out = answer(Ok(c.contact.at(gap.max(0.0))), c.suction)?;
+        Ok(())
+    })
+}
+
+/// The constant-suction rupture gap D*_rupt of a prepared contact, in `*out`.
+///
+/// # Safety
+/// `contact` is NULL or a live handle; `out` is NULL or points to writable storage.
+#[no_mangle]
+pub unsafe extern "C" fn cb_suction_contact_rupture_gap(
+    contact: *const cb_suction_contact,
+    out: *mut f64,
+) -> c_int {
+    guard(|| {
+        let out = out_ref(out, "out")?;
+        *out = 0.0;
+        let c = contact.as_ref().ok_or_else(|| fail(CB_ERR_NULL, "contact is NULL"))?;
+        *out = c.contact.rupture_gap();
+        Ok(())
+    })
+}
+
+/// Frees a prepared constant-suction contact (NULL is fine).
+///
+/// # Safety
+/// `contact` is NULL or a handle from cb_suction_contact_new not freed before.
+#[no_mangle]
+pub unsafe extern "C" fn cb_suction_contact_free(contact: *mut cb_suction_contact) {
+    free_box(contact);
+}
+
 /// A prepared constant-volume contact: one pair, one contact angle, one liquid volume. Made by
 /// cb_volume_contact_new (the exact solver: the whole family solved once, about a millisecond;
 /// then tens of microseconds a gap) or by cb_volume_table_contact (a volume table: its line

@@ -1,5 +1,5 @@
 //! The prepared contact at one suction (`Table::prepare_contact`, the per-contact form for DEM
-//! hosts) against the table query it collapses, on the shipped table.
+//! hosts) against the table query it collapses, on the shipped table: the same bits.
 
 use tablegen::table::{Table, TableOutcome};
 
@@ -11,7 +11,6 @@ fn table() -> Table {
 #[test]
 fn prepared_contact_follows_the_table_query() {
     let t = table();
-    let mut worst = [0.0f64; 4];
     for r in [0.1, 0.23, 0.5, 0.77, 1.0] {
         for theta in [0.0, 12.5, 40.0] {
             for h in [0.2, 3.0, 47.0, 900.0, 3e4] {
@@ -27,11 +26,8 @@ fn prepared_contact_follows_the_table_query() {
                     else {
                         panic!("no bridge at r {r} theta {theta} H {h} D* {gap}");
                     };
-                    let rel = |x: f64, y: f64| (x / y - 1.0).abs();
-                    worst[0] = worst[0].max(rel(a.volume, b.volume));
-                    worst[1] = worst[1].max(rel(a.force, b.force));
-                    worst[2] = worst[2].max((a.delta1 - b.delta1).abs());
-                    worst[3] = worst[3].max((a.delta2 - b.delta2).abs());
+                    // The query sums in the prepared contact's order: the same bits.
+                    assert_eq!(a, b, "r {r} theta {theta} H {h} D* {gap}");
                     assert_eq!(c.force(gap), Some(a.force));
                 }
                 // Beyond rupture, and overlap as contact.
@@ -41,10 +37,6 @@ fn prepared_contact_follows_the_table_query() {
             }
         }
     }
-    eprintln!("worst {worst:?}");
-    // The same interpolation as the query, summed in another order: equal up to rounding.
-    assert!(worst[0] < 1e-12 && worst[1] < 1e-12, "{worst:?}");
-    assert!(worst[2] < 1e-10 && worst[3] < 1e-10, "{worst:?}");
 }
 
 #[test]

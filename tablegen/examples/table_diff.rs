@@ -28,5 +28,9 @@ fn main() {
         stat(q, &mut a.data.iter().zip(&b.data).skip(k).step_by(4).map(|(p, q)| (*p, *q)));
     }
     stat("ln_rupture_gap", &mut a.rupture.iter().zip(&b.rupture).map(|(p, q)| (*p, *q)));
-    println!("masks equal: {} / rupture masks equal: {}", a.mask == b.mask, a.rupture_mask == b.rupture_mask);
+    println!(
+        "masks equal: {} / rupture masks equal: {}",
+        a.mask == b.mask,
+        a.rupture_mask == b.rupture_mask
+    );
 }

@@ -21,6 +21,7 @@ pub mod volume;
 
 use crate::geometry::InputError;
 use interp::{stencil, Stencil};
+pub use prepared::ContactAtSuction;
 use std::fmt;
 
 /// Quantities stored per 4D node, in this order.
@@ -658,31 +659,121 @@ impl Table {
         }
         let sth = stencil(th, sp.h.n, sp.order);
         let ss = s_stencil(sp, gap, d_rupt);
-        let mut acc = [0.0f64; 4];
-        let ns = sp.s.n;
-        for a in 0..p.r.len {
-            for b in 0..p.theta.len {
-                let w2 = p.r.w[a] * p.theta.w[b];
-                for c in 0..sth.len {
-                    let l = sp.line(p.r.start + a, p.theta.start + b, sth.start + c);
-                    let base = l * ns + ss.start;
-                    if any_masked && self.mask[base..base + ss.len].iter().any(|&m| m != 0) {
-                        return Err(TableError::Masked {
-                            at: format!("r = {r}, theta = {theta}, H = {h}, D* = {gap}"),
-                        });
+        if any_masked {
+            let ns = sp.s.n;
+            for a in 0..p.r.len {
+                for b in 0..p.theta.len {
+                    for c in 0..sth.len {
+                        let l = sp.line(p.r.start + a, p.theta.start + b, sth.start + c);
+                        let base = l * ns + ss.start;
+                        if self.mask[base..base + ss.len].iter().any(|&m| m != 0) {
+                            return Err(TableError::Masked {
+                                at: format!("r = {r}, theta = {theta}, H = {h}, D* = {gap}"),
+                            });
+                        }
                     }
-                    add_line(
-                        &mut acc,
-                        w2 * sth.w[c],
-                        &self.data[base * 4..(base + ss.len) * 4],
-                        &ss,
-                    );
                 }
+            }
+        }
+        // The stencil's s nodes collapsed along r, theta and H, then weighed in s: the order of
+        // `ContactAtSuction`, so that a prepared contact answers these bits.
+        let lines = collapse(&self.data, sp, p, &sth, &ss);
+        let mut acc = [0.0f64; 4];
+        for (w, v) in ss.w[..ss.len].iter().zip(&lines) {
+            for q in 0..4 {
+                acc[q] += w * v[q];
             }
         }
         Ok(bridge_of(acc, d_rupt))
     }
 }
+/// The `ss.len` s nodes from `ss.start` of the lines of the (r, theta, H) stencils, each
+/// quantity summed with the tensor-product weights in the order r, theta, H (the order of
+/// [`Table::prepare_contact`]). With AVX where the CPU has it (chosen at run time; the same
+/// additions and products in the same order, so the same bits: no fused multiply-add).
+#[inline]
+fn collapse(
+    data: &[f64],
+    sp: &TableSpec,
+    p: &PairStencil,
+    sth: &Stencil,
+    ss: &Stencil,
+) -> [[f64; 4]; 6] {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::sync::atomic::{AtomicU8, Ordering};
+        static AVX: AtomicU8 = AtomicU8::new(0);
+        let mut f = AVX.load(Ordering::Relaxed);
+        if f == 0 {
+            f = if std::arch::is_x86_feature_detected!("avx") { 2 } else { 1 };
+            AVX.store(f, Ordering::Relaxed);
+        }
+        if f == 2 {
+            // SAFETY: the CPU has AVX (checked above).
+            return unsafe { collapse_avx(data, sp, p, sth, ss) };
+        }
+    }
+    collapse_body(data, sp, p, sth, ss)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn collapse_avx(
+    data: &[f64],
+    sp: &TableSpec,
+    p: &PairStencil,
+    sth: &Stencil,
+    ss: &Stencil,
+) -> [[f64; 4]; 6] {
+    collapse_body(data, sp, p, sth, ss)
+}
+
+#[inline(always)]
+fn collapse_body(
+    data: &[f64],
+    sp: &TableSpec,
+    p: &PairStencil,
+    sth: &Stencil,
+    ss: &Stencil,
+) -> [[f64; 4]; 6] {
+    match ss.len {
+        1 => collapse_l::<1>(data, sp, p, sth, ss.start),
+        2 => collapse_l::<2>(data, sp, p, sth, ss.start),
+        3 => collapse_l::<3>(data, sp, p, sth, ss.start),
+        4 => collapse_l::<4>(data, sp, p, sth, ss.start),
+        5 => collapse_l::<5>(data, sp, p, sth, ss.start),
+        _ => collapse_l::<6>(data, sp, p, sth, ss.start),
+    }
+}
+
+#[inline(always)]
+fn collapse_l<const L: usize>(
+    data: &[f64],
+    sp: &TableSpec,
+    p: &PairStencil,
+    sth: &Stencil,
+    s0: usize,
+) -> [[f64; 4]; 6] {
+    let mut out = [[0.0f64; 4]; 6];
+    let ns = sp.s.n;
+    for a in 0..p.r.len {
+        for b in 0..p.theta.len {
+            let w2 = p.r.w[a] * p.theta.w[b];
+            for c in 0..sth.len {
+                let w = w2 * sth.w[c];
+                let base = (sp.line(p.r.start + a, p.theta.start + b, sth.start + c) * ns + s0) * 4;
+                let src = &data[base..base + 4 * L]; // one bounds check per line
+                for (d, o) in out.iter_mut().enumerate().take(L) {
+                    for q in 0..4 {
+                        o[q] += w * src[4 * d + q];
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
 /// The stencil along the gap coordinate s = sqrt(1 - D*/D*_rupt) of a bridge below rupture.
 #[inline(always)]
 fn s_stencil(spec: &TableSpec, gap: f64, d_rupt: f64) -> Stencil {

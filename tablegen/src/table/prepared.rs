@@ -28,7 +28,8 @@ impl Table {
 /// DEM host prepares for a contact when the suction is imposed and the grains move. It holds the
 /// table collapsed along r, theta and H (the same tensor-product weights as [`Table::query`]):
 /// one line of nodes in s = sqrt(1 - D*/D*_rupt), so a query is a square root, one stencil in s
-/// and an exp per quantity; it answers what [`Table::query`] answers, up to rounding.
+/// and an exp per quantity; it answers what [`Table::query`] answers, to the last bit (the
+/// query sums in this order).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ContactAtSuction {
     rupture_gap: f64,
