@@ -1,5 +1,6 @@
 /* Nanoseconds per bridge through the C API, from C: single calls in a loop, the batch call, the
- * SI call and constant-volume calls, on a fixed pseudo-random set of contacts (r in [0.1, 1],
+ * SI call, prepared constant-suction contacts (made once per contact, then one call per gap:
+ * each contact once, and 200 contacts stepped through 100 gaps each) and constant-volume calls, on a fixed pseudo-random set of contacts (r in [0.1, 1],
  * D* in [0, 0.05], H in [1, 1000] log-uniform, theta 30 deg). Prints a Markdown table of the
  * median (and fastest) of REPS repetitions. Built and run by capi/bench.sh.
  *
@@ -39,6 +40,22 @@ static double uniform(void) { /* xorshift64* */
 static const cb_table *t;
 static double sink;
 static int nvol;
+static cb_suction_contact *pc[N];
+
+static void prepare(void) {
+    for (int i = 0; i < N; i++) {
+        cb_suction_contact_free(pc[i]);
+        cb_suction_contact_new(t, r[i], 30.0, h[i], &pc[i]);
+    }
+}
+
+static void prepared(void) {
+    for (int i = 0; i < N; i++) cb_suction_contact_bridge(pc[i], gap[i], &out[i]);
+}
+
+static void stepped(void) {
+    for (int i = 0; i < N; i++) cb_suction_contact_bridge(pc[i / 100], gap[i], &out[i]);
+}
 
 static void single(void) {
     for (int i = 0; i < N; i++) cb_bridge_at_suction(t, r[i], gap[i], 30.0, h[i], &out[i]);
@@ -105,7 +122,11 @@ int main(int argc, char **argv) {
     bench("cb_bridge_at_suction, one call per contact", single, N);
     bench("cb_bridges_at_suction, one batch call", batch, N);
     bench("cb_bridge_si_at_suction, one call per contact", si, N);
+    bench("cb_suction_contact_new, once per contact (and its free)", prepare, N);
+    bench("cb_suction_contact_bridge, each contact once", prepared, N);
+    bench("cb_suction_contact_bridge, 200 contacts x 100 gaps", stepped, N);
     bench("cb_bridge_at_volume, one call per contact", volume, nvol);
+    for (int i = 0; i < N; i++) cb_suction_contact_free(pc[i]);
     cb_table_close(table);
     return sink == 12345.0; /* keeps the results alive */
 }

@@ -8,7 +8,8 @@
  *   v  i status volume force delta1 delta2 rupture_gap H    (cb_bridge_at_volume at q's volume)
  *   si i status volume_m3 force_n delta1 delta2 rupture_gap_m suction_pa  (R2 = 2 mm, 0.072 N/m)
  *   range r_min r_max theta_min theta_max H_min H_max
- * checks everything else itself, and ends with "ALL OK" (exit 0) or the failures (exit 1). */
+ * checks everything else itself (the prepared constant-suction contact against q, bit for
+ * bit), and ends with "ALL OK" (exit 0) or the failures (exit 1). */
 #include "capbridge.h"
 
 #include <math.h>
@@ -192,6 +193,24 @@ int main(int argc, char **argv) {
               "case %d: %s", i, cb_last_error());
         print_bridge("q", i, b);
         printf("\n");
+
+        /* The prepared constant-suction contact: the same bits at the case's gap. */
+        cb_suction_contact *pc = (cb_suction_contact *)1;
+        int prc = cb_suction_contact_new(table, cr[i], ctheta[i], ch[i], &pc);
+        if (b->status == CB_STATUS_OUT_OF_RANGE) {
+            CHECK(prc == CB_ERR_INVALID && pc == NULL, "contact %d outside the table: %d", i, prc);
+        } else {
+            cb_bridge pb;
+            double d = -1.0;
+            CHECK(prc == CB_OK && pc != NULL, "contact %d: %s", i, cb_last_error());
+            CHECK(cb_suction_contact_bridge(pc, cgap[i], &pb) == CB_OK && same(&pb, b),
+                  "contact %d: status %d force %.17g, expected %d %.17g", i, pb.status, pb.force,
+                  b->status, b->force);
+            CHECK(cb_suction_contact_rupture_gap(pc, &d) == CB_OK && d == b->rupture_gap,
+                  "contact %d: rupture gap %.17g", i, d);
+            CHECK(cb_suction_contact_bridge(pc, NAN, &pb) == CB_ERR_INVALID, "contact %d: NaN", i);
+            cb_suction_contact_free(pc);
+        }
 
         /* Constant volume at this bridge's volume: its suction back. */
         if (b->status == CB_STATUS_BRIDGE) {
