@@ -24,9 +24,10 @@ pub fn solve_rupture_node(spec: &TableSpec, node: usize) -> Option<f64> {
 ///
 /// The nodes of one (r, theta) run along H form a chain: its first node is searched cold, each
 /// further one from the folds before it (their delta1 extrapolated in H, in steps a few times
-/// the last extrapolation's error), so a fold costs some 6 gap evaluations instead of 10. A
-/// node's value depends only on the spec and its chain (a range that starts inside a chain
-/// walks the chain from its first node), so builds are the same whatever the threads or shards.
+/// the last extrapolation's error, delta1 to 1e-10 relative), so a fold costs some 5 gap
+/// evaluations instead of 10. A node's value depends only on the spec and its chain (a range
+/// that starts inside a chain walks the chain from its first node), so builds are the same
+/// whatever the threads or shards.
 pub fn solve_rupture_nodes(spec: &TableSpec, nodes: std::ops::Range<usize>) -> Vec<Option<f64>> {
     let [ra, ta, ha] = spec.rupture_axes();
     let mut out = Vec::with_capacity(nodes.len());
@@ -39,7 +40,10 @@ pub fn solve_rupture_nodes(spec: &TableSpec, nodes: std::ops::Range<usize>) -> V
         let mut step = 0.02;
         for ih in 0..last {
             let val = BridgeSpec::new(ra.node(ir), ta.node(it), ha.node(ih)).ok().and_then(|bs| {
-                let o = SolveOptions::default();
+                // D* is stationary at the fold: delta1 to 1e-10 relative (not the solver's
+                // 4e-15) moves D*_rupt by ~1e-20 relative, far below rounding, and saves a
+                // Brent step or two per fold.
+                let o = SolveOptions { delta_rtol: 1e-10, ..SolveOptions::default() };
                 let fold = |at: Suction| (at.fold_delta1(), at.rupture_gap());
                 let guess = match prev.len() {
                     0 => return Suction::new(&bs, &o).ok().map(fold),
