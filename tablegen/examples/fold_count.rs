@@ -1,3 +1,8 @@
+//! Gap evaluations per fold search on a sample of the default table's D*_rupt grid: cold
+//! searches against chains along H (`Suction::near`, as the table build does) at several delta1
+//! tolerances, with the largest difference in ln D*_rupt: `cargo run --release -p tablegen
+//! --example fold_count`.
+
 use tablegen::table::preset;
 use tablegen::{BridgeSpec, SolveOptions, Suction};
 fn main() {
