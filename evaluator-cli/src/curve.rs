@@ -206,7 +206,6 @@ fn load_options(a: &CurveArgs) -> LoadOptions {
 
 /// The scene of one packing file, with the pair reach set by the rupture gap at the lowest
 /// suction (the largest gap any bridge of the curve can span).
-/// The scene of one packing file.
 fn scene(path: &Path, a: &CurveArgs, job: &Job, s_min: f64) -> Result<(Scene, Vec<String>), Fail> {
     let opts = load_options(a);
     match Input::load(path, &opts).map_err(|e| Fail(4, e.to_string()))? {
