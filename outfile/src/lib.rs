@@ -150,7 +150,7 @@ pub fn write(path: &Path, bytes: &[u8]) -> io::Result<()> {
 /// system's temporary directory, copied to the destination and removed.
 ///
 /// # Errors
-/// As [`write`], and the function's own error.
+/// As [`write()`], and the function's own error.
 pub fn write_with(path: &Path, make: impl FnOnce(&Path) -> io::Result<()>) -> io::Result<()> {
     match target(path)? {
         Target::Replace(p) => replace(&p, make),

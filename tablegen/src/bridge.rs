@@ -1,6 +1,6 @@
 //! A pendular bridge and its family at one suction (the exact method, the seed's Method IV): the
 //! bridge type, the solve options and errors, and the evaluation of the family D*(delta1); the
-//! fold is found by [`crate::rupture`] and the stable root by [`crate::suction`], above it.
+//! fold is found by [`crate::rupture()`] and the stable root by [`crate::suction`], above it.
 //!
 //! At fixed (r, theta, H) the bridges form a one-parameter family, parametrised here by the filling
 //! angle delta1 on the smaller sphere. Along it the gap D*(delta1) rises from 0 (thin-neck end),

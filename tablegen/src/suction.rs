@@ -1,5 +1,5 @@
 //! The stable bridge at a suction: the fold of the pair's family is found once
-//! ([`crate::rupture`]), then any gap is solved on its stable side ([`Suction`], [`solve`]).
+//! ([`crate::rupture()`]), then any gap is solved on its stable side ([`Suction`], [`solve`]).
 
 use crate::bridge::{
     finish, Branch, Bridge, Diagnostics, Eval, Family, Guess, Outcome, SolveError, SolveOptions,
