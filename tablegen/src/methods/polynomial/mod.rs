@@ -73,6 +73,12 @@ use faer::linalg::solvers::{Solve, SolveLstsq};
 use faer::Mat;
 use std::f64::consts::{FRAC_PI_2, PI};
 
+mod levenberg;
+mod start;
+
+use levenberg::{levenberg_marquardt, lstsq, norm, Lm};
+use start::{toroidal_guess, Arc};
+
 /// Largest accepted degree (highest power).
 pub const MAX_DEGREE: usize = 48;
 
@@ -273,123 +279,6 @@ impl Setup {
         }
         Ok(Self { m })
     }
-}
-
-/// A circular meridian (radius `rho`, centre (xc, yc)) meeting both spheres with the contact
-/// angle: the starting profile.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct Arc {
-    rho: f64,
-    xc: f64,
-    yc: f64,
-    d1: f64,
-    d2: f64,
-}
-
-impl Arc {
-    /// The arc of radius `rho`: its centre lies at distance sqrt(R^2 + rho^2 + 2 R rho cos theta)
-    /// from each sphere's centre (the two circles cross at the contact angle).
-    fn new(r: f64, theta: f64, c2: f64, rho: f64) -> Option<Self> {
-        let (st, ct) = theta.sin_cos();
-        let da2 = r * r + rho * rho + 2.0 * r * rho * ct;
-        let db2 = 1.0 + rho * rho + 2.0 * rho * ct;
-        let xc = (da2 - db2 + c2 * c2) / (2.0 * c2);
-        let yc2 = da2 - xc * xc;
-        if !(yc2 > 0.0) {
-            return None;
-        }
-        let yc = yc2.sqrt();
-        // The contact point is rotated from the centre's direction toward the axis.
-        let d1 = yc.atan2(xc) - (rho * st).atan2(r + rho * ct);
-        let d2 = yc.atan2(c2 - xc) - (rho * st).atan2(1.0 + rho * ct);
-        (d1 > 0.0 && d2 > 0.0 && d1 + d2 + 2.0 * theta < PI).then_some(Self { rho, xc, yc, d1, d2 })
-    }
-
-    /// Radius at the arc's lowest point (its neck, possibly outside the contact points).
-    fn neck(&self) -> f64 {
-        self.yc - self.rho
-    }
-
-    /// Laplace law at the lowest point, H = 1/rho - 1/h (-inf when h <= 0).
-    fn laplace_h(&self) -> f64 {
-        let h = self.neck();
-        if h > 0.0 {
-            1.0 / self.rho - 1.0 / h
-        } else {
-            f64::NEG_INFINITY
-        }
-    }
-}
-
-/// The circular-arc starting profile at suction H: the largest-rho root of the Laplace law
-/// (the stable side of the arc family's maximum of H), or the arc at that maximum when H lies
-/// above it (with a note saying so).
-fn toroidal_guess(spec: &BridgeSpec, gap: f64) -> (Option<Arc>, Option<String>) {
-    let arcs = toroidal_roots(spec, gap);
-    match arcs.stable {
-        Some(a) => (Some(a), None),
-        None => {
-            let note = arcs.peak.map(|(_, hmax)| {
-                format!(
-                    "the circular-arc estimate has no bridge at H = {}: its largest H at this gap \
-                     is {hmax:.6e}, so the gap is probably beyond rupture",
-                    spec.h()
-                )
-            });
-            (arcs.peak.map(|(a, _)| a), note)
-        }
-    }
-}
-
-/// Roots of H_arc(rho) = H on a log scan of rho: the stable and unstable ones and the peak.
-struct ArcRoots {
-    stable: Option<Arc>,
-    // The tests start from it to check that the unstable branch is refused.
-    #[cfg_attr(not(test), allow(dead_code))]
-    unstable: Option<Arc>,
-    peak: Option<(Arc, f64)>,
-}
-
-/// Scans rho from 1e-9 to 1e4 (log grid), then bisects the crossings of H_arc = H.
-fn toroidal_roots(spec: &BridgeSpec, gap: f64) -> ArcRoots {
-    let (r, th, h) = (spec.r(), spec.theta(), spec.h());
-    let c2 = r + gap + 1.0;
-    let at = |lr: f64| Arc::new(r, th, c2, lr.exp());
-    let hv = |lr: f64| at(lr).map_or(f64::NEG_INFINITY, |a| a.laplace_h());
-    let (lo, hi, k) = ((1e-9f64).ln(), (1e4f64).ln(), 800);
-    let grid: Vec<f64> = (0..=k).map(|i| lo + (hi - lo) * i as f64 / k as f64).collect();
-    let vals: Vec<f64> = grid.iter().map(|&g| hv(g)).collect();
-    let bisect = |mut a: f64, mut b: f64| {
-        // H - target changes sign between a and b; 80 halvings of a log-step are plenty.
-        let fa = hv(a) - h;
-        for _ in 0..80 {
-            let mid = 0.5 * (a + b);
-            if (hv(mid) - h > 0.0) == (fa > 0.0) {
-                a = mid;
-            } else {
-                b = mid;
-            }
-        }
-        at(0.5 * (a + b))
-    };
-    let mut stable = None;
-    let mut unstable = None;
-    for i in (0..k).rev() {
-        if stable.is_none() && vals[i] >= h && vals[i + 1] < h {
-            stable = bisect(grid[i], grid[i + 1]);
-        }
-        if vals[i] < h && vals[i + 1] >= h {
-            unstable = bisect(grid[i], grid[i + 1]);
-            break;
-        }
-    }
-    let peak = vals
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.is_finite())
-        .max_by(|a, b| a.1.total_cmp(b.1))
-        .and_then(|(i, &v)| at(grid[i]).map(|a| (a, v)));
-    ArcRoots { stable, unstable, peak }
 }
 
 /// The least-squares problem at fixed (spec, gap): unknowns u = [b_0..b_n, x0, delta1, delta2].
@@ -672,17 +561,6 @@ fn chebyshev_even_monomials(nc: usize) -> Vec<Vec<f64>> {
     (0..nc).map(|k| t[2 * k].iter().step_by(2).copied().collect()).collect()
 }
 
-fn norm(v: &[f64]) -> f64 {
-    v.iter().map(|x| x * x).sum::<f64>().sqrt()
-}
-
-/// Least-squares solution of `a x = rhs`.
-fn lstsq(a: &Mat<f64>, rhs: &[f64]) -> Vec<f64> {
-    let b = Mat::from_fn(rhs.len(), 1, |i, _| rhs[i]);
-    let x = a.col_piv_qr().solve_lstsq(&b);
-    (0..a.ncols()).map(|i| x[(i, 0)]).collect()
-}
-
 /// Degree continuation: the degrees of the stages, each about twice the previous one, from
 /// degree 4 (degree 2 for degree 4 itself, which needs a lower fit to compare with) up to
 /// `degree`.
@@ -791,115 +669,6 @@ fn fit(
         u = lm.u;
     }
     unreachable!("the last stage returns")
-}
-
-/// Result of the Levenberg–Marquardt iteration.
-struct Lm {
-    u: Vec<f64>,
-    res: Vec<f64>,
-    jac: Mat<f64>,
-    iterations: usize,
-}
-
-/// Levenberg–Marquardt with Marquardt's column scaling (kept at its running maximum, as MINPACK
-/// does) and Nielsen's damping update; each step is a QR least-squares solve of the damped system,
-/// followed by the projection back onto the boundary conditions. The scaling comes from the
-/// Laplace rows only: the heavily weighted boundary rows would otherwise damp every step that
-/// moves along the boundary conditions. Converged when the scaled step falls below `tolerance`
-/// relative to the scaled unknowns.
-fn levenberg_marquardt(
-    prob: &Problem,
-    mut u: Vec<f64>,
-    opts: &PolynomialOptions,
-) -> Result<Lm, MethodError> {
-    let (nu, rows) = (prob.nu(), prob.rows());
-    let mut res = vec![0.0; rows];
-    let mut jac = Mat::<f64>::zeros(rows, nu + 1);
-    let mut diag = vec![1.0f64; nu];
-    if prob.eval(&u, &mut res, Some(&mut jac), false) {
-        for j in 0..nu {
-            diag[j] = (4..rows).map(|i| jac[(i, j)].powi(2)).sum::<f64>().sqrt().max(1e-300);
-        }
-    }
-    if !(project(prob, &mut u, &diag) && prob.eval(&u, &mut res, Some(&mut jac), false)) {
-        return Err(MethodError::NoSolution(
-            "the starting profile cannot be made to meet both spheres with a positive radius"
-                .into(),
-        ));
-    }
-    let mut cost = norm(&res);
-    let mut lambda: f64 = 1e-3;
-    let mut nu_fac: f64 = 2.0;
-    let tol = opts.tolerance;
-    let mut trial = vec![0.0; rows];
-    for it in 1..=opts.max_iterations {
-        if cost == 0.0 {
-            return Ok(Lm { u, res, jac, iterations: it - 1 });
-        }
-        for j in 0..nu {
-            let col: f64 = (4..rows).map(|i| jac[(i, j)] * jac[(i, j)]).sum::<f64>().sqrt();
-            diag[j] = diag[j].max(col);
-        }
-        let sl = lambda.sqrt();
-        let a = Mat::from_fn(rows + nu, nu, |i, j| {
-            if i < rows {
-                jac[(i, j)]
-            } else if i - rows == j {
-                sl * diag[j]
-            } else {
-                0.0
-            }
-        });
-        let rhs: Vec<f64> = res.iter().map(|v| -v).chain(std::iter::repeat_n(0.0, nu)).collect();
-        let step = lstsq(&a, &rhs);
-        let mut ut: Vec<f64> = u.iter().zip(&step).map(|(a, b)| a + b).collect();
-        // Predicted residual norm from the linear model.
-        let lin: Vec<f64> = (0..rows)
-            .map(|i| res[i] + (0..nu).map(|j| jac[(i, j)] * step[j]).sum::<f64>())
-            .collect();
-        let pred = cost * cost - norm(&lin).powi(2);
-        let step_scaled = norm(&step.iter().zip(&diag).map(|(s, d)| s * d).collect::<Vec<_>>());
-        // The neck position counts with the bridge's length scale, not its distance from the
-        // origin (which says nothing about how well it is known).
-        let u_scaled = norm(
-            &u.iter()
-                .enumerate()
-                .map(|(j, v)| if j == prob.nc { prob.len } else { *v } * diag[j])
-                .collect::<Vec<_>>(),
-        );
-        let ok = step.iter().all(|v| v.is_finite())
-            && project(prob, &mut ut, &diag)
-            && prob.eval(&ut, &mut trial, None, false);
-        let cost_t = if ok { norm(&trial) } else { f64::INFINITY };
-        let actual = cost * cost - cost_t * cost_t;
-        let rho = if pred > 0.0 { actual / pred } else { -1.0 };
-        if ok && rho > 1e-4 {
-            u = ut;
-            prob.eval(&u, &mut res, Some(&mut jac), false);
-            cost = cost_t;
-            lambda *= (1.0f64 / 3.0).max(1.0 - (2.0 * rho - 1.0).powi(3));
-            nu_fac = 2.0;
-            if step_scaled <= tol * u_scaled {
-                return Ok(Lm { u, res, jac, iterations: it });
-            }
-        } else {
-            // A step this small that no longer reduces the residual: the minimum, to rounding.
-            if ok && step_scaled <= tol * u_scaled {
-                return Ok(Lm { u, res, jac, iterations: it });
-            }
-            lambda *= nu_fac;
-            nu_fac *= 2.0;
-            if lambda > 1e20 {
-                return Err(MethodError::NotConverged(format!(
-                    "Levenberg–Marquardt stalled after {it} iterations (residual norm {cost:.3e})"
-                )));
-            }
-        }
-    }
-    Err(MethodError::NotConverged(format!(
-        "{} iterations without convergence (residual norm {cost:.3e})",
-        opts.max_iterations
-    )))
 }
 
 /// Checks the converged profile and assembles the bridge.
