@@ -815,6 +815,7 @@ fn finish(
 
 #[cfg(test)]
 mod tests {
+    use super::start::toroidal_roots;
     use super::*;
     use crate::{rupture, solve as exact, Outcome, SolveOptions};
 
