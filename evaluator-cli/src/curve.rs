@@ -294,8 +294,13 @@ fn checked(name: &str, x: f64, ok: bool, must: &str) -> Result<(), Fail> {
 }
 
 /// Checks every argument before any work (a plot with a bad extension was once refused only
-/// after the curves were computed) and loads the table and the measured curve.
-fn job(a: &CurveArgs, default_table: Result<PathBuf, String>) -> Result<Job, Fail> {
+/// after the curves were computed) and loads the measured curve, and the table sliced at the
+/// contact angle when `load_table` (the full model loads its own, at two angles).
+fn job(
+    a: &CurveArgs,
+    default_table: Result<PathBuf, String>,
+    load_table: bool,
+) -> Result<Job, Fail> {
     let t0 = Instant::now();
     let suctions = clikit::suction::parse(&a.suction).map_err(|m| Fail(2, m))?;
     let positive = |x: f64| x > 0.0 && x.is_finite();
@@ -333,16 +338,21 @@ fn job(a: &CurveArgs, default_table: Result<PathBuf, String>) -> Result<Job, Fai
     };
     let files = expand(&a.packings)?;
     let (mut table, mut table_file) = (None, None);
-    if !a.direct {
+    if load_table && !a.direct {
         let p = a.table.clone().map_or(default_table, Ok).map_err(|e| Fail(3, e))?;
         let bytes = std::fs::read(&p).map_err(|e| Fail(3, format!("{}: {e}", p.display())))?;
-        let t = Table::load_complete(&p).map_err(|e| Fail(3, e.to_string()))?;
+        // The digest beside the load, not after it: it is on every run's path.
+        let (digest, t) = rayon::join(
+            || clikit::digest::sha256_hex(&bytes),
+            || Table::load_complete(&p).map_err(|e| Fail(3, e.to_string())),
+        );
+        let t = t?;
         // A table for another contact angle is an error, not a silent extrapolation; with
         // --fallback-exact every pair is solved exactly then, as for any pair outside the table.
         match t.slice_theta(a.theta) {
             Ok(t) => {
                 table = Some(t);
-                table_file = Some((p, clikit::digest::sha256_hex(&bytes)));
+                table_file = Some((p, digest));
             }
             Err(e) if a.fallback_exact => eprintln!(
                 "evaluator: {}: {e}: every pair is solved exactly (--fallback-exact)",
@@ -476,7 +486,7 @@ fn run_inner(a: &CurveArgs, default_table: Result<PathBuf, String>) -> Result<()
     if a.model == ModelArg::Full {
         return full_model(a, default_table);
     }
-    let job = job(a, default_table)?;
+    let job = job(a, default_table, true)?;
     let batch = job.files.len() > 1;
     let bar = clikit::progress::Progress::new("curves", job.files.len(), !batch || a.quiet);
     let results: Vec<Result<Done, Fail>> = job
@@ -635,12 +645,9 @@ fn full_model(a: &CurveArgs, default_table: Result<PathBuf, String>) -> Result<(
             return Err(Fail(2, format!("{flag} does not apply to --model full")));
         }
     }
-    // The same checks and loads as the pendular model, then the full model's own run.
-    let job = job(a, default_table.clone())?;
-    let table = match &job.table_file {
-        Some((p, _)) => p.clone(),
-        None => a.table.clone().map_or(default_table, Ok).map_err(|e| Fail(3, e))?,
-    };
+    // The same checks as the pendular model; the full model loads the table itself.
+    let job = job(a, default_table.clone(), false)?;
+    let table = a.table.clone().map_or(default_table, Ok).map_err(|e| Fail(3, e))?;
     let c = crate::full_model::Common {
         files: &job.files,
         suctions: &job.suctions,
